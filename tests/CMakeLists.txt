@@ -22,7 +22,7 @@ function(riprap_label_picked_up_tests)
   endforeach()
 endfunction()
 
-foreach(module core dem fluid)
+foreach(module core dem fluid two_phase)
   add_subdirectory(${module})
 endforeach()
 

@@ -23,6 +23,7 @@ namespace riprap {
   template <int dim>
   void UniformFluid<dim>::evaluate(
     const typename dealii::Triangulation<dim>::active_cell_iterator &,
+    const dealii::Quadrature<dim> &,
     const std::vector<dealii::Point<dim>>   &points,
     const double                             time,
     typename FluidCoefficients<dim>::Values &values) const

@@ -1,6 +1,7 @@
 #include <riprap/core/function_input.h>
 #include <riprap/fluid/navier_stokes_projection.h>
 
+#include <deal.II/base/qprojector.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
@@ -218,10 +219,13 @@ namespace riprap {
 
     const unsigned int rank = Utilities::MPI::this_mpi_process(communicator);
     {
+      Assert(coefficients, ExcMessage("set_coefficients() must come first"));
+      // Components couple only through the transpose part of a varying viscosity.
+      const bool                   coupled = !coefficients->uniform_viscosity();
       Table<2, DoFTools::Coupling> coupling(dim, dim);
       for (unsigned int c = 0; c < dim; ++c)
         for (unsigned int d = 0; d < dim; ++d)
-          coupling[c][d] = c == d ? DoFTools::always : DoFTools::none;
+          coupling[c][d] = c == d || coupled ? DoFTools::always : DoFTools::none;
       TrilinosWrappers::SparsityPattern pattern(
         velocity_owned, velocity_owned, velocity_relevant, communicator);
       DoFTools::make_sparsity_pattern(
@@ -502,6 +506,11 @@ namespace riprap {
     std::vector<Tensor<1, dim>>             face_advecting(face_quadrature.size());
     typename FluidCoefficients<dim>::Values values, face_coefficients;
 
+    // With a varying viscosity the transpose part of the stress couples the components.
+    const bool         full_stress = !coefficients->uniform_viscosity();
+    FullMatrix<double> stress_coupling(full_stress ? n_dofs : 0,
+                                       full_stress ? n_dofs : 0);
+
     momentum_matrix = 0;
     momentum_rhs    = 0;
     for (const auto &cell : velocity_dofs.active_cell_iterators())
@@ -516,10 +525,13 @@ namespace riprap {
                                                          advecting_divergence);
           fe_values[velocities].get_function_values(velocity_history_ghosted, history);
           pressure_values.get_function_values(pressure_predictor_ghosted, predictor);
-          coefficients->evaluate(cell, fe_values.get_quadrature_points(), time, values);
+          coefficients->evaluate(
+            cell, quadrature, fe_values.get_quadrature_points(), time, values);
 
           scalar_matrix = 0;
           local_rhs     = 0;
+          if (full_stress)
+            stress_coupling = 0;
           for (unsigned int q = 0; q < n_q; ++q)
             {
               for (unsigned int b = 0; b < n_base; ++b)
@@ -540,6 +552,13 @@ namespace riprap {
                   scalar_matrix(i, j) +=
                     phi[i] * (reaction * phi[j] + convection * grad_phi[j]) +
                     mu_JxW * (grad_phi[i] * grad_phi[j]);
+              if (full_stress)
+                for (unsigned int i = 0; i < n_base; ++i)
+                  for (unsigned int j = 0; j < n_base; ++j)
+                    for (unsigned int c = 0; c < dim; ++c)
+                      for (unsigned int d = 0; d < dim; ++d)
+                        stress_coupling(dofs_of[i][c], dofs_of[j][d]) +=
+                          mu_JxW * grad_phi[j][c] * grad_phi[i][d];
 
               const Tensor<1, dim> force =
                 (rho * history[q] + values.body_force[q] +
@@ -563,7 +582,12 @@ namespace riprap {
                 face_values[velocities].get_function_values(extrapolated_velocity_ghosted,
                                                             face_advecting);
                 coefficients->evaluate(
-                  cell, face_values.get_quadrature_points(), time, face_coefficients);
+                  cell,
+                  QProjector<dim>::project_to_face(
+                    ReferenceCells::get_hypercube<dim>(), face_quadrature, f),
+                  face_values.get_quadrature_points(),
+                  time,
+                  face_coefficients);
                 for (const unsigned int q : face_values.quadrature_point_indices())
                   {
                     const Tensor<1, dim> normal = face_values.normal_vector(q);
@@ -592,6 +616,8 @@ namespace riprap {
             for (unsigned int j = 0; j < n_base; ++j)
               for (unsigned int c = 0; c < dim; ++c)
                 local_matrix(dofs_of[i][c], dofs_of[j][c]) = scalar_matrix(i, j);
+          if (full_stress)
+            local_matrix.add(1.0, stress_coupling);
           cell->get_dof_indices(dof_indices);
           velocity_constraints.distribute_local_to_global(
             local_matrix, local_rhs, dof_indices, momentum_matrix, momentum_rhs);
@@ -700,9 +726,10 @@ namespace riprap {
     std::vector<types::global_dof_index>    dof_indices(n_dofs);
     typename FluidCoefficients<dim>::Values values;
 
-    double energy = 0, divergence_squared = 0, total_divergence = 0, cfl_rate = 0;
-    divergence_rhs = 0;
-    rotational_rhs = 0;
+    double energy = 0, divergence_squared = 0, total_divergence = 0, cfl_rate = 0,
+           largest_speed = 0;
+    divergence_rhs       = 0;
+    rotational_rhs       = 0;
     for (const auto &cell : velocity_dofs.active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -713,7 +740,7 @@ namespace riprap {
           fe_values[velocities].get_function_values(velocity_ghosted, u);
           fe_values[velocities].get_function_divergences(velocity_ghosted, divergence);
           coefficients->evaluate(
-            cell, fe_values.get_quadrature_points(), current_time, values);
+            cell, quadrature, fe_values.get_quadrature_points(), current_time, values);
 
           local_divergence = 0;
           local_rotational = 0;
@@ -735,6 +762,7 @@ namespace riprap {
           // Nodes of Q_k are about h/k apart: that spacing is what the flow crosses.
           cfl_rate = std::max(
             cfl_rate, max_speed * velocity_fe.degree / cell->minimum_vertex_distance());
+          largest_speed = std::max(largest_speed, max_speed);
 
           pressure_cell->get_dof_indices(dof_indices);
           increment_constraints.distribute_local_to_global(
@@ -748,7 +776,8 @@ namespace riprap {
     current_diagnostics.kinetic_energy = Utilities::MPI::sum(energy, communicator);
     current_diagnostics.divergence_l2 =
       std::sqrt(Utilities::MPI::sum(divergence_squared, communicator));
-    current_diagnostics.cfl_rate = Utilities::MPI::max(cfl_rate, communicator);
+    current_diagnostics.cfl_rate  = Utilities::MPI::max(cfl_rate, communicator);
+    current_diagnostics.max_speed = Utilities::MPI::max(largest_speed, communicator);
 
     // Without a pressure Dirichlet boundary the Poisson problem is solvable only for a
     // right-hand side of zero mean: remove the mean divergence.
@@ -953,6 +982,7 @@ namespace riprap {
     typename FluidCoefficients<dim>::Values values;
 
     const Vector &marker_ghosted = boundary_marker(id);
+    const bool    full_stress    = !coefficients->uniform_viscosity();
 
     Tensor<1, dim> force;
     for (const auto &cell : velocity_dofs.active_cell_iterators())
@@ -972,7 +1002,7 @@ namespace riprap {
           fe_values[velocities].get_function_values(velocity_rate_ghosted, rate);
           pressure_values.get_function_values(pressure_old_ghosted, p);
           coefficients->evaluate(
-            cell, fe_values.get_quadrature_points(), current_time, values);
+            cell, quadrature, fe_values.get_quadrature_points(), current_time, values);
           for (unsigned int q = 0; q < n_q; ++q)
             {
               const Tensor<1, dim> momentum =
@@ -984,8 +1014,10 @@ namespace riprap {
                     const unsigned int c = velocity_fe.system_to_component_index(i).first;
                     const double       w = fe_values.shape_value(i, q);
                     const Tensor<1, dim> grad_w = fe_values.shape_grad(i, q);
+                    const Tensor<1, dim> stress_row =
+                      full_stress ? grad_u[q][c] + transpose(grad_u[q])[c] : grad_u[q][c];
                     force[c] -=
-                      (momentum[c] * w + values.viscosity[q] * (grad_u[q][c] * grad_w) -
+                      (momentum[c] * w + values.viscosity[q] * (stress_row * grad_w) -
                        p[q] * grad_w[c]) *
                       fe_values.JxW(q);
                   }

@@ -4,6 +4,7 @@
 #include <riprap/mesh/create_mesh.h>
 #include <riprap/scene/dem_scene.h>
 #include <riprap/scene/scene.h>
+#include <riprap/two_phase/mixture.h>
 
 #include <deal.II/base/utilities.h>
 #include <deal.II/numerics/data_out.h>
@@ -113,6 +114,7 @@ namespace riprap {
     MeshParameters::declare_parameters(prm, opened);
     AdaptiveRefinement<2>::declare_parameters(prm);
     FluidParameters::declare_parameters(prm);
+    PhaseParameters::declare_parameters(prm);
     RunChecks::declare_parameters(prm);
     dem::ParticleParameters::declare_parameters(prm, opened);
     DemScene::declare_parameters(prm);
@@ -166,6 +168,13 @@ namespace riprap {
                 "the scene has no 'subsection fluid' and no other module: nothing to "
                 "simulate");
     fluid_parameters.parse_parameters(file, dim);
+    two_phase = file.subsections().count("phases") > 0;
+    if (two_phase)
+      {
+        phase_parameters.parse_parameters(file, dim);
+        if (mesh.has_boundary_type(BoundaryType::periodic))
+          file.fail("phases", "two-phase scenes do not support periodic boundaries yet");
+      }
     refinement.add_indicator("kelly velocity", [this](Vector<float> &indicator) {
       flow->estimate_velocity_error(indicator);
     });
@@ -244,7 +253,15 @@ namespace riprap {
                    "momentum_iterations",
                    "pressure_iterations",
                    "projection_iterations",
+                   "max_speed",
                    "wall_per_step"};
+    if (two_phase)
+      for (const char *column : {"water_volume",
+                                 "water_inflow",
+                                 "min_fraction",
+                                 "max_fraction",
+                                 "phase_courant"})
+        csv_columns.emplace_back(column);
     for (const auto id : force_boundaries)
       for (unsigned int d = 0; d < dim; ++d)
         csv_columns.push_back("force_" + std::to_string(id) + "_" +
@@ -269,20 +286,31 @@ namespace riprap {
 
     pcout << "riprap: " << dim << "D scene from " << file.file_name() << " on "
           << Utilities::MPI::n_mpi_processes(communicator) << " MPI rank(s)\n"
-          << "  modules: fluid (subsection fluid); two-phase off (no subsection phases); "
-             "particles off (no subsection particles)\n";
+          << "  modules: fluid (subsection fluid); "
+          << (two_phase ? "two-phase on (subsection phases)"
+                        : "two-phase off (no subsection phases)")
+          << "; particles off (no subsection particles)\n";
 
     timer = std::make_unique<TimerOutput>(
       communicator, pcout, TimerOutput::never, TimerOutput::wall_times);
     flow = std::make_unique<NavierStokesProjection<dim>>(
       triangulation, *mapping, fluid_parameters, mesh, *timer);
-    flow->set_coefficients(std::make_shared<UniformFluid<dim>>(
-      fluid_parameters.density,
-      fluid_parameters.viscosity,
-      is_zero_function(fluid_parameters.body_force)
-        ? nullptr
-        : std::shared_ptr<Function<dim>>(
-            make_function<dim>(fluid_parameters.body_force, dim))));
+    std::shared_ptr<Function<dim>> body_force;
+    if (!is_zero_function(fluid_parameters.body_force))
+      body_force = make_function<dim>(fluid_parameters.body_force, dim);
+    if (two_phase)
+      {
+        phase = std::make_unique<PhaseField<dim>>(
+          triangulation, *mapping, phase_parameters, mesh, *timer);
+        Tensor<1, dim> gravity;
+        for (unsigned int d = 0; d < dim; ++d)
+          gravity[d] = fluid_parameters.gravity[d];
+        flow->set_coefficients(
+          std::make_shared<Mixture<dim>>(*phase, gravity, body_force));
+      }
+    else
+      flow->set_coefficients(std::make_shared<UniformFluid<dim>>(
+        fluid_parameters.density, fluid_parameters.viscosity, body_force));
 
     // Uniform cost per cell for now; modules with per-cell work (particles) will add.
     triangulation.signals.weight.connect(
@@ -301,6 +329,11 @@ namespace riprap {
         return;
       }
     flow->setup_dofs();
+    if (phase)
+      {
+        phase->setup_dofs();
+        phase->set_initial_water(water_indicator<dim>(phase_parameters.initial_water));
+      }
     auto velocity = make_function<dim>(fluid_parameters.initial_velocity, dim);
     auto pressure = make_function<dim>(fluid_parameters.initial_pressure, 1);
     velocity->set_time(time_control.current_time());
@@ -329,6 +362,11 @@ namespace riprap {
         history.push_back(std::stod(piece));
     flow->restore_history(history);
     flow->finish_restart();
+    if (phase)
+      {
+        phase->finish_restart();
+        phase->restore_inflow(number("water inflow"));
+      }
     time_control.restore(
       number("time"), static_cast<unsigned int>(number("step")), number("previous step"));
     next_output_time = number("next output time");
@@ -351,8 +389,12 @@ namespace riprap {
     CheckpointStore    store(control.output_directory, communicator);
     const std::string  prefix = store.begin();
     flow->prepare_for_checkpoint();
+    if (phase)
+      phase->prepare_for_checkpoint();
     triangulation.save(prefix);
     flow->finish_checkpoint();
+    if (phase)
+      phase->finish_checkpoint();
 
     std::map<std::string, std::string> values;
     values["time"]             = exact_text(time_control.current_time());
@@ -360,6 +402,8 @@ namespace riprap {
     values["previous step"]    = exact_text(time_control.previous_step());
     values["next output time"] = exact_text(next_output_time);
     values["csv rows"]         = exact_text(series->n_rows());
+    if (phase)
+      values["water inflow"] = exact_text(phase->diagnostics().water_inflow);
     std::string history;
     for (const double value : flow->history())
       history += exact_text(value) + " ";
@@ -375,8 +419,12 @@ namespace riprap {
     refinement.mark_cells(triangulation);
     triangulation.prepare_coarsening_and_refinement();
     flow->prepare_for_mesh_change();
+    if (phase)
+      phase->prepare_for_mesh_change();
     triangulation.execute_coarsening_and_refinement();
     flow->finish_mesh_change();
+    if (phase)
+      phase->finish_mesh_change();
   }
 
   template <int dim>
@@ -386,6 +434,8 @@ namespace riprap {
     DataOut<dim>       data_out;
     data_out.attach_triangulation(triangulation);
     flow->add_output_fields(data_out);
+    if (phase)
+      phase->add_output_fields(data_out);
     field_output->write(data_out,
                         triangulation,
                         *mapping,
@@ -410,7 +460,18 @@ namespace riprap {
                             static_cast<double>(statistics.momentum_iterations),
                             static_cast<double>(statistics.pressure_iterations),
                             static_cast<double>(statistics.projection_iterations),
+                            diagnostics.max_speed,
                             wall_per_step};
+    if (phase)
+      {
+        const auto &phase_diagnostics = phase->diagnostics();
+        row.insert(row.end(),
+                   {phase_diagnostics.water_volume,
+                    phase_diagnostics.water_inflow,
+                    phase_diagnostics.min_fraction,
+                    phase_diagnostics.max_fraction,
+                    phase_diagnostics.courant});
+      }
     for (const auto id : force_boundaries)
       {
         const Tensor<1, dim> force = flow->boundary_force(id);
@@ -480,9 +541,17 @@ namespace riprap {
     bool         steady         = false;
     while (!time_control.finished())
       {
-        Timer        step_timer;
-        const double dt = time_control.next_step(flow->diagnostics().cfl_rate);
-        statistics      = flow->advance(time_control.current_time() + dt, dt);
+        Timer  step_timer;
+        double dt = time_control.next_step(flow->diagnostics().cfl_rate);
+        if (phase)
+          {
+            // The phase moves first (with u^n), so that the momentum step sees the
+            // density and surface tension of t^(n+1).
+            phase->prepare_fluxes(flow->velocity_dof_handler(), flow->velocity());
+            dt = std::min(dt, phase->max_step());
+            phase->advance(dt, time_control.current_time() + dt);
+          }
+        statistics = flow->advance(time_control.current_time() + dt, dt);
         time_control.advance(dt);
         ++steps_this_run;
         add_csv_row(step_timer.wall_time(), statistics);
@@ -528,6 +597,12 @@ namespace riprap {
   const NavierStokesProjection<dim> &Scene<dim>::fluid() const
   {
     return *flow;
+  }
+
+  template <int dim>
+  const PhaseField<dim> *Scene<dim>::phase_field() const
+  {
+    return phase.get();
   }
 
   template <int dim>

@@ -22,6 +22,7 @@ namespace {
     {}
 
     void evaluate(const Triangulation<2>::active_cell_iterator &,
+                  const Quadrature<2> &,
                   const std::vector<Point<2>> &points,
                   double,
                   Values &values) const override

@@ -2,6 +2,7 @@
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/point.h>
+#include <deal.II/base/quadrature.h>
 #include <deal.II/base/tensor.h>
 #include <deal.II/grid/tria.h>
 
@@ -15,7 +16,7 @@ namespace riprap {
    * nothing of what produces them (a uniform fluid, the VoF mixture, the particles).
    *
    * The momentum equation solved is
-   *   rho (du/dt + u.grad u) - div(mu grad u) + grad p
+   *   rho (du/dt + u.grad u) - div(mu (grad u + grad u^T)) + grad p
    *       = f + kappa (u_s - u),
    * with f the body force per unit volume and kappa >= 0 [kg/(m^3 s)] an implicit
    * penalisation that drives u to the target velocity u_s (the rigid-body constraint
@@ -39,12 +40,22 @@ namespace riprap {
 
     virtual ~FluidCoefficients() = default;
 
-    /// Fill @p values at @p points, which lie in @p cell, at time @p time.
+    /// Fill @p values at @p points, which lie in @p cell, at time @p time;
+    /// @p unit_points are the same points in the cell's reference coordinates.
     virtual void evaluate(
       const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+      const dealii::Quadrature<dim>                                   &unit_points,
       const std::vector<dealii::Point<dim>>                           &points,
       double                                                           time,
       Values                                                          &values) const = 0;
+
+    /// Whether the viscosity is the same everywhere: then the viscous term
+    /// div(mu (grad u + grad u^T)) reduces to mu lap u for a solenoidal u, and the
+    /// momentum matrix is the same for every velocity component.
+    virtual bool uniform_viscosity() const
+    {
+      return true;
+    }
 
     /// A lower bound of the density: the constant coefficient of the pressure
     /// Poisson equation (Guermond & Salgado 2009).
@@ -62,8 +73,9 @@ namespace riprap {
                  std::shared_ptr<dealii::Function<dim>> body_force);
 
     void evaluate(const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
-                  const std::vector<dealii::Point<dim>>                           &points,
-                  double                                                           time,
+                  const dealii::Quadrature<dim>           &unit_points,
+                  const std::vector<dealii::Point<dim>>   &points,
+                  double                                   time,
                   typename FluidCoefficients<dim>::Values &values) const override;
 
     double reference_density() const override;

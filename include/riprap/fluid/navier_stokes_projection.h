@@ -33,7 +33,8 @@ namespace riprap {
    * One step from t^n to t^(n+1):
    *  1. momentum, semi-implicit in the extrapolated velocity u*:
    *       rho (a0 u + a1 u^n + a2 u^(n-1)) / dt + rho u*.grad u + rho/2 div(u*) u
-   *       - div(mu grad u) + kappa u = f + kappa u_s - grad p#,
+   *       - div(mu grad u [+ mu grad u^T]) + kappa u = f + kappa u_s - grad p#,
+   *     (the transpose term only where the viscosity varies),
    *     p# = p^n + pressure increments extrapolated from the last two steps;
    *  2. pressure increment, constant coefficient (Guermond & Salgado 2009):
    *       -lap phi = -(a0 chi / dt) div u,   chi = reference density;
@@ -60,6 +61,7 @@ namespace riprap {
       double kinetic_energy = 0; ///< 1/2 int rho |u|^2
       double divergence_l2  = 0; ///< || div u ||_L2
       double cfl_rate       = 0; ///< max over cells of |u| k / h; CFL = dt * cfl_rate
+      double max_speed      = 0; ///< max |u| at the quadrature points
       double change_rate    = 0; ///< |u^(n+1) - u^n| / (dt |u^(n+1)|), DoF vectors
     };
 

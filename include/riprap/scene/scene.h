@@ -10,6 +10,7 @@
 #include <riprap/mesh/mesh_parameters.h>
 #include <riprap/scene/run_checks.h>
 #include <riprap/scene/run_control.h>
+#include <riprap/two_phase/phase_field.h>
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/timer.h>
@@ -50,8 +51,10 @@ namespace riprap {
     int run();
 
     const NavierStokesProjection<dim> &fluid() const;
-    const CsvSeries                   &time_series() const;
-    const TimeControl                 &time() const;
+    /// The phase field; null in a single-phase scene.
+    const PhaseField<dim> *phase_field() const;
+    const CsvSeries       &time_series() const;
+    const TimeControl     &time() const;
 
   private:
     void parse_parameters(const ParameterFile &file);
@@ -74,10 +77,13 @@ namespace riprap {
 
     MeshParameters          mesh;
     FluidParameters         fluid_parameters;
+    PhaseParameters         phase_parameters;
+    bool                    two_phase = false;
     TimeControl             time_control;
     AdaptiveRefinement<dim> refinement;
 
     std::unique_ptr<NavierStokesProjection<dim>> flow;
+    std::unique_ptr<PhaseField<dim>>             phase; ///< two-phase scenes only
     std::unique_ptr<FieldOutput<dim>>            field_output;
     std::unique_ptr<CsvSeries>                   series;
 

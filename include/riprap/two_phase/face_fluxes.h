@@ -1,0 +1,52 @@
+#pragma once
+
+#include <riprap/mesh/mesh_parameters.h>
+#include <riprap/two_phase/cell_faces.h>
+
+#include <deal.II/fe/mapping.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <vector>
+
+namespace riprap {
+  /**
+   * Volume fluxes through the cell faces from a finite element velocity, made exactly
+   * divergence-free cell by cell. The projection leaves the velocity only weakly
+   * divergence-free; a transported fraction needs fluxes whose sum over each cell is
+   * zero, or a full cell would fill beyond 1. The correction is the gradient of a
+   * cell-centred potential psi with two-point fluxes:
+   *   F_f' = F_f - T_f (psi_P - psi_N),   sum over the faces of P of F_f' = 0,
+   * a constant-coefficient Laplacian whose matrix and AMG depend on the mesh only.
+   * Walls and slip walls carry no flux; open boundaries hold psi = 0; inlets keep
+   * their flux.
+   */
+  template <int dim>
+  class FaceFluxes
+  {
+  public:
+    FaceFluxes(const MeshParameters &mesh, double tolerance);
+
+    /// Build the Laplacian and its preconditioner for the faces of the current mesh.
+    void reinit(const CellFaces<dim> &faces, MPI_Comm communicator);
+
+    /**
+     * The corrected outward flux of every face of @p faces (from its first cell) for
+     * the velocity @p velocity (ghosted) on @p velocity_dofs; returns the CG
+     * iterations of the correction.
+     */
+    unsigned int compute(const CellFaces<dim>                        &faces,
+                         const dealii::Mapping<dim>                  &mapping,
+                         const dealii::DoFHandler<dim>               &velocity_dofs,
+                         const dealii::TrilinosWrappers::MPI::Vector &velocity,
+                         std::vector<double>                         &flux);
+
+  private:
+    const MeshParameters                      mesh;
+    const double                              tolerance;
+    dealii::TrilinosWrappers::SparseMatrix    laplacian;
+    dealii::TrilinosWrappers::PreconditionAMG preconditioner;
+    MPI_Comm                                  communicator = MPI_COMM_NULL;
+  };
+} // namespace riprap

@@ -1,0 +1,58 @@
+#include <riprap/two_phase/mixture.h>
+
+namespace riprap {
+  template <int dim>
+  Mixture<dim>::Mixture(const PhaseField<dim>                 &phase,
+                        const dealii::Tensor<1, dim>          &gravity,
+                        std::shared_ptr<dealii::Function<dim>> body_force)
+      : phase(phase)
+      , parameters(phase.parameters())
+      , gravity(gravity)
+      , body_force(std::move(body_force))
+  {}
+
+  template <int dim>
+  void Mixture<dim>::evaluate(
+    const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+    const dealii::Quadrature<dim>                                   &unit_points,
+    const std::vector<dealii::Point<dim>>                           &points,
+    const double                                                     time,
+    typename FluidCoefficients<dim>::Values                         &values) const
+  {
+    const unsigned int n = points.size();
+    values.resize(n);
+    phase.point_values(cell, unit_points, phase_values);
+    if (body_force)
+      body_force->set_time(time);
+    for (unsigned int q = 0; q < n; ++q)
+      {
+        const double alpha = phase_values.water[q];
+        values.density[q] =
+          alpha * parameters.water_density + (1 - alpha) * parameters.air_density;
+        values.viscosity[q] =
+          alpha * parameters.water_viscosity + (1 - alpha) * parameters.air_viscosity;
+        values.body_force[q] = (values.density[q] - parameters.air_density) * gravity +
+                               parameters.surface_tension * phase_values.curvature[q] *
+                                 phase_values.gradient[q];
+        if (body_force)
+          for (unsigned int d = 0; d < dim; ++d)
+            values.body_force[q][d] += body_force->value(points[q], d);
+        values.penalty[q] = 0;
+      }
+  }
+
+  template <int dim>
+  double Mixture<dim>::reference_density() const
+  {
+    return parameters.air_density;
+  }
+
+  template <int dim>
+  bool Mixture<dim>::uniform_viscosity() const
+  {
+    return parameters.water_viscosity == parameters.air_viscosity;
+  }
+
+  template class Mixture<2>;
+  template class Mixture<3>;
+} // namespace riprap

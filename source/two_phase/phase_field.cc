@@ -1,0 +1,616 @@
+#include <riprap/core/function_input.h>
+#include <riprap/two_phase/phase_field.h>
+
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/trilinos_sparsity_pattern.h>
+#include <deal.II/numerics/data_out.h>
+
+#include <cmath>
+#include <limits>
+
+namespace riprap {
+  using namespace dealii;
+
+  namespace {
+    bool is_wall(const MeshParameters &mesh, const types::boundary_id id)
+    {
+      const BoundaryType type = mesh.boundaries.at(id).type;
+      return type == BoundaryType::wall || type == BoundaryType::slip;
+    }
+  } // namespace
+
+  template <int dim>
+  PhaseField<dim>::PhaseField(
+    const parallel::distributed::Triangulation<dim> &triangulation,
+    const Mapping<dim>                              &mapping,
+    const PhaseParameters                           &parameters,
+    const MeshParameters                            &mesh,
+    TimerOutput                                     &timer)
+      : triangulation(triangulation)
+      , mapping(mapping)
+      , phase_parameters(parameters)
+      , mesh(mesh)
+      , timer(timer)
+      , communicator(triangulation.get_communicator())
+      , cell_fe(0)
+      , nodal_fe(1)
+      , cell_dofs(triangulation)
+      , nodal_dofs(triangulation)
+      , face_fluxes(mesh, 1e-10)
+      , inflow_fraction(make_function<dim>(parameters.inflow_water_fraction, 1))
+  {}
+
+  template <int dim>
+  void PhaseField<dim>::setup_dofs()
+  {
+    cell_dofs.distribute_dofs(cell_fe);
+    nodal_dofs.distribute_dofs(nodal_fe);
+    faces.reinit(cell_dofs, mapping);
+    face_fluxes.reinit(faces, communicator);
+    alpha.reinit(faces.partitioner);
+    flux.clear();
+    flux_rate = 0;
+
+    nodal_owned = nodal_dofs.locally_owned_dofs();
+    DoFTools::extract_locally_relevant_dofs(nodal_dofs, nodal_relevant);
+    nodal_constraints.clear();
+    nodal_constraints.reinit(nodal_relevant);
+    DoFTools::make_hanging_node_constraints(nodal_dofs, nodal_constraints);
+    nodal_constraints.close();
+    smoothed.reinit(nodal_owned, nodal_relevant, communicator);
+    diffused.reinit(nodal_owned, nodal_relevant, communicator);
+    curvature.reinit(nodal_owned, nodal_relevant, communicator);
+    level_set.reinit(nodal_owned, nodal_relevant, communicator);
+    lumped_mass.reinit(nodal_owned, communicator);
+
+    const QGauss<dim> quadrature(2);
+    FEValues<dim>     values(
+      mapping, nodal_fe, quadrature, update_values | update_JxW_values);
+    dealii::Vector<double>               local(nodal_fe.n_dofs_per_cell());
+    std::vector<types::global_dof_index> dof_indices(nodal_fe.n_dofs_per_cell());
+    for (const auto &cell : nodal_dofs.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          values.reinit(cell);
+          local = 0;
+          for (const unsigned int q : values.quadrature_point_indices())
+            for (const unsigned int i : values.dof_indices())
+              local(i) += values.shape_value(i, q) * values.JxW(q);
+          cell->get_dof_indices(dof_indices);
+          nodal_constraints.distribute_local_to_global(local, dof_indices, lumped_mass);
+        }
+    lumped_mass.compress(VectorOperation::add);
+    evaluators.clear();
+
+    finest_cell = std::numeric_limits<double>::max();
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        finest_cell = std::min(finest_cell, cell->minimum_vertex_distance());
+    finest_cell = Utilities::MPI::min(finest_cell, communicator);
+
+    smoothing_length = phase_parameters.smoothing_cells * finest_cell;
+    {
+      TrilinosWrappers::SparsityPattern pattern(
+        nodal_owned, nodal_owned, nodal_relevant, communicator);
+      DoFTools::make_sparsity_pattern(nodal_dofs,
+                                      pattern,
+                                      nodal_constraints,
+                                      false,
+                                      Utilities::MPI::this_mpi_process(communicator));
+      pattern.compress();
+      smoothing_matrix.reinit(pattern);
+    }
+    {
+      const QGauss<dim>  quadrature(2);
+      FEValues<dim>      values(mapping,
+                           nodal_fe,
+                           quadrature,
+                           update_values | update_gradients | update_JxW_values);
+      const double       eps2 = smoothing_length * smoothing_length;
+      FullMatrix<double> local_matrix(nodal_fe.n_dofs_per_cell(),
+                                      nodal_fe.n_dofs_per_cell());
+      for (const auto &cell : nodal_dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            values.reinit(cell);
+            local_matrix = 0;
+            for (const unsigned int q : values.quadrature_point_indices())
+              for (const unsigned int i : values.dof_indices())
+                for (const unsigned int j : values.dof_indices())
+                  local_matrix(i, j) +=
+                    (values.shape_value(i, q) * values.shape_value(j, q) +
+                     eps2 * values.shape_grad(i, q) * values.shape_grad(j, q)) *
+                    values.JxW(q);
+            cell->get_dof_indices(dof_indices);
+            nodal_constraints.distribute_local_to_global(
+              local_matrix, dof_indices, smoothing_matrix);
+          }
+      smoothing_matrix.compress(VectorOperation::add);
+      TrilinosWrappers::PreconditionAMG::AdditionalData amg;
+      amg.elliptic = true;
+      smoothing_preconditioner.initialize(smoothing_matrix, amg);
+    }
+  }
+
+  template <int dim>
+  void PhaseField<dim>::set_initial_water(const WaterFunction &is_water)
+  {
+    const QIterated<dim> samples(QMidpoint<1>(), dim == 2 ? 8 : 5);
+    FEValues<dim>        values(
+      mapping, cell_fe, samples, update_quadrature_points | update_JxW_values);
+    for (const auto &cell : cell_dofs.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          values.reinit(cell);
+          double water = 0, total = 0;
+          for (const unsigned int q : values.quadrature_point_indices())
+            {
+              total += values.JxW(q);
+              if (is_water(values.quadrature_point(q)))
+                water += values.JxW(q);
+            }
+          alpha.local_element(faces.index(cell)) = water / total;
+        }
+    alpha.update_ghost_values();
+    update_derived_fields();
+    update_diagnostics();
+  }
+
+  template <int dim>
+  double PhaseField<dim>::prepare_fluxes(const DoFHandler<dim> &velocity_dofs,
+                                         const NodalVector     &velocity)
+  {
+    TimerOutput::Scope scope(timer, "phase: fluxes");
+    current_diagnostics.correction_iterations =
+      face_fluxes.compute(faces, mapping, velocity_dofs, velocity, flux);
+
+    std::vector<double> outflow(faces.n_owned, 0.0);
+    for (unsigned int k = 0; k < faces.faces.size(); ++k)
+      {
+        const auto &face = faces.faces[k];
+        if (faces.is_owned(face.first))
+          outflow[face.first] += std::max(flux[k], 0.0);
+        if (face.second != CellFaces<dim>::no_cell && faces.is_owned(face.second))
+          outflow[face.second] += std::max(-flux[k], 0.0);
+      }
+    double rate = 0;
+    for (unsigned int i = 0; i < faces.n_owned; ++i)
+      rate = std::max(rate, outflow[i] / faces.volume[i]);
+    flux_rate = Utilities::MPI::max(rate, communicator);
+    return flux_rate;
+  }
+
+  template <int dim>
+  double PhaseField<dim>::max_step() const
+  {
+    double step = flux_rate > 0 ? phase_parameters.max_courant / flux_rate
+                                : std::numeric_limits<double>::infinity();
+    // Explicit surface tension resolves capillary waves of the finest cells only below
+    // dt = sqrt((rho_1 + rho_2) h^3 / (4 pi sigma)) (Brackbill, Kothe & Zemach 1992).
+    if (phase_parameters.surface_tension > 0)
+      step = std::min(
+        step,
+        std::sqrt((phase_parameters.water_density + phase_parameters.air_density) *
+                  std::pow(finest_cell, 3) /
+                  (4 * numbers::PI * phase_parameters.surface_tension)));
+    return step;
+  }
+
+  template <int dim>
+  void PhaseField<dim>::advance(const double dt, const double time)
+  {
+    TimerOutput::Scope scope(timer, "phase: transport");
+    Assert(flux.size() == faces.faces.size(), ExcMessage("prepare_fluxes() first"));
+    const unsigned int n_owned = faces.n_owned;
+    inflow_fraction->set_time(time);
+
+    // The gradient of alpha_s at cell centres gives the compression direction.
+    std::vector<Tensor<1, dim>> centre_gradient(faces.volume.size());
+    {
+      const QMidpoint<dim>        centre;
+      FEValues<dim>               values(mapping, nodal_fe, centre, update_gradients);
+      std::vector<Tensor<1, dim>> gradient(1);
+      for (const auto &cell : nodal_dofs.active_cell_iterators())
+        if (!cell->is_artificial())
+          {
+            values.reinit(cell);
+            values.get_function_gradients(diffused, gradient);
+            centre_gradient[faces.index(cell_of(cell))] = gradient[0];
+          }
+    }
+
+    // Heun's method (SSP-RK2): each stage is bounded, so is their mean; it halves the
+    // shape error of a single explicit step at the same Courant number.
+    CellVector start  = alpha;
+    double     inflow = transport_stage(dt, centre_gradient);
+    inflow += transport_stage(dt, centre_gradient);
+    for (unsigned int i = 0; i < n_owned; ++i)
+      alpha.local_element(i) = 0.5 * (start.local_element(i) + alpha.local_element(i));
+    alpha.update_ghost_values();
+    current_diagnostics.water_inflow += 0.5 * inflow;
+    current_diagnostics.courant = dt * flux_rate;
+    update_derived_fields();
+    update_diagnostics();
+  }
+
+  template <int dim>
+  double PhaseField<dim>::transport_stage(
+    const double dt, const std::vector<Tensor<1, dim>> &centre_gradient)
+  {
+    const unsigned int n_owned = faces.n_owned;
+    // Low-order (upwind) and antidiffusive fluxes, outward from each face's first cell.
+    std::vector<double> low(faces.faces.size()), anti(faces.faces.size(), 0.0);
+    std::vector<double> lowest(n_owned), highest(n_owned);
+    for (unsigned int i = 0; i < n_owned; ++i)
+      lowest[i] = highest[i] = alpha.local_element(i);
+    const auto widen = [&](const unsigned int i, const double value) {
+      if (faces.is_owned(i))
+        {
+          lowest[i]  = std::min(lowest[i], value);
+          highest[i] = std::max(highest[i], value);
+        }
+    };
+    for (unsigned int k = 0; k < faces.faces.size(); ++k)
+      {
+        const auto  &face = faces.faces[k];
+        const double F    = flux[k];
+        const double a_P  = alpha.local_element(face.first);
+        if (face.second == CellFaces<dim>::no_cell)
+          {
+            if (is_wall(mesh, face.boundary))
+              low[k] = 0;
+            else if (F >= 0)
+              low[k] = F * a_P;
+            else
+              {
+                const double inflow =
+                  std::clamp(inflow_fraction->value(face.centre), 0.0, 1.0);
+                low[k] = F * inflow;
+                widen(face.first, inflow);
+              }
+            continue;
+          }
+        const double a_N = alpha.local_element(face.second);
+        widen(face.first, a_N);
+        widen(face.second, a_P);
+        const double a_up = F >= 0 ? a_P : a_N, a_down = F >= 0 ? a_N : a_P;
+        low[k] = F * a_up;
+        // Lax-Wendroff: second order and, unlike the central flux, stable in an
+        // explicit step, so its antidiffusion does not build up into terraces.
+        const double courant =
+          2 * dt * std::abs(F) / (faces.volume[face.first] + faces.volume[face.second]);
+        const double         a_f = a_up + 0.5 * (1 - courant) * (a_down - a_up);
+        const double         a_c = 0.5 * (a_P + a_N);
+        const Tensor<1, dim> g =
+          centre_gradient[face.first] + centre_gradient[face.second];
+        const double size        = g.norm();
+        double       compressive = 0;
+        if (phase_parameters.compression > 0 && size > 0)
+          compressive = phase_parameters.compression * std::abs(F) / face.area.norm() *
+                        (g * face.area) / size * a_c * (1 - a_c);
+        anti[k] = F * a_f + compressive - low[k];
+      }
+
+    // Zalesak's limiter: the antidiffusion a cell may take in and give away.
+    std::vector<double> bounded(n_owned), gain(n_owned, 0.0), loss(n_owned, 0.0);
+    for (unsigned int i = 0; i < n_owned; ++i)
+      bounded[i] = alpha.local_element(i);
+    for (unsigned int k = 0; k < faces.faces.size(); ++k)
+      {
+        const auto &face = faces.faces[k];
+        if (faces.is_owned(face.first))
+          {
+            bounded[face.first] -= dt / faces.volume[face.first] * low[k];
+            (anti[k] < 0 ? gain[face.first] : loss[face.first]) += std::abs(anti[k]);
+          }
+        if (face.second != CellFaces<dim>::no_cell && faces.is_owned(face.second))
+          {
+            bounded[face.second] += dt / faces.volume[face.second] * low[k];
+            (anti[k] > 0 ? gain[face.second] : loss[face.second]) += std::abs(anti[k]);
+          }
+      }
+    CellVector gain_ratio(faces.partitioner), loss_ratio(faces.partitioner);
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        const double scale = faces.volume[i] / dt;
+        const double room_up =
+          std::max(0.0, (std::min(highest[i], 1.0) - bounded[i]) * scale);
+        const double room_down =
+          std::max(0.0, (bounded[i] - std::max(lowest[i], 0.0)) * scale);
+        gain_ratio.local_element(i) =
+          gain[i] > 0 ? std::min(1.0, room_up / gain[i]) : 1.0;
+        loss_ratio.local_element(i) =
+          loss[i] > 0 ? std::min(1.0, room_down / loss[i]) : 1.0;
+      }
+    gain_ratio.update_ghost_values();
+    loss_ratio.update_ghost_values();
+
+    for (unsigned int k = 0; k < faces.faces.size(); ++k)
+      {
+        const auto &face = faces.faces[k];
+        if (face.second == CellFaces<dim>::no_cell || anti[k] == 0)
+          continue;
+        // A positive antidiffusive flux leaves the first cell and enters the second.
+        const double limiter = anti[k] > 0
+                                 ? std::min(loss_ratio.local_element(face.first),
+                                            gain_ratio.local_element(face.second))
+                                 : std::min(gain_ratio.local_element(face.first),
+                                            loss_ratio.local_element(face.second));
+        const double limited = limiter * anti[k];
+        if (faces.is_owned(face.first))
+          bounded[face.first] -= dt / faces.volume[face.first] * limited;
+        if (faces.is_owned(face.second))
+          bounded[face.second] += dt / faces.volume[face.second] * limited;
+      }
+    double inflow = 0;
+    for (unsigned int k = 0; k < faces.faces.size(); ++k)
+      if (faces.faces[k].second == CellFaces<dim>::no_cell)
+        inflow -= dt * low[k];
+    for (unsigned int i = 0; i < n_owned; ++i)
+      alpha.local_element(i) = bounded[i];
+    alpha.update_ghost_values();
+    return Utilities::MPI::sum(inflow, communicator);
+  }
+
+  template <int dim>
+  typename DoFHandler<dim>::active_cell_iterator PhaseField<dim>::cell_of(
+    const typename Triangulation<dim>::active_cell_iterator &cell) const
+  {
+    return typename DoFHandler<dim>::active_cell_iterator(
+      &triangulation, cell->level(), cell->index(), &cell_dofs);
+  }
+
+  template <int dim>
+  double PhaseField<dim>::fraction(
+    const typename Triangulation<dim>::active_cell_iterator &cell) const
+  {
+    return std::clamp(alpha.local_element(faces.index(cell_of(cell))), 0.0, 1.0);
+  }
+
+  template <int dim>
+  void PhaseField<dim>::point_values(
+    const typename Triangulation<dim>::active_cell_iterator &cell,
+    const Quadrature<dim>                                   &unit_points,
+    PointValues                                             &values) const
+  {
+    FEValues<dim> *evaluator = nullptr;
+    for (auto &[quadrature, cached] : evaluators)
+      if (quadrature == unit_points)
+        evaluator = cached.get();
+    if (evaluator == nullptr)
+      {
+        evaluators.emplace_back(
+          unit_points,
+          std::make_unique<FEValues<dim>>(
+            mapping, nodal_fe, unit_points, update_values | update_gradients));
+        evaluator = evaluators.back().second.get();
+      }
+    evaluator->reinit(typename DoFHandler<dim>::active_cell_iterator(
+      &triangulation, cell->level(), cell->index(), &nodal_dofs));
+    const unsigned int n = unit_points.size();
+    values.water.resize(n);
+    values.curvature.resize(n);
+    values.gradient.resize(n);
+    // Traces below 1e-6 of water in a cell of air (or of air in water) do not count.
+    const double trace = 1e-6;
+    std::fill(values.water.begin(),
+              values.water.end(),
+              std::clamp((fraction(cell) - trace) / (1 - 2 * trace), 0.0, 1.0));
+    evaluator->get_function_values(curvature, values.curvature);
+    evaluator->get_function_gradients(smoothed, values.gradient);
+  }
+
+  template <int dim>
+  void PhaseField<dim>::update_derived_fields()
+  {
+    TimerOutput::Scope                   scope(timer, "phase: level set and curvature");
+    const unsigned int                   n_dofs = nodal_fe.n_dofs_per_cell();
+    std::vector<types::global_dof_index> dof_indices(n_dofs);
+    dealii::Vector<double>               local(n_dofs);
+    const auto divide_by_mass = [&](NodalVector &sums, NodalVector &result) {
+      sums.compress(VectorOperation::add);
+      for (const auto i : nodal_owned)
+        if (!nodal_constraints.is_constrained(i))
+          sums[i] /= lumped_mass[i];
+      sums.compress(VectorOperation::insert);
+      nodal_constraints.distribute(sums);
+      result = sums;
+    };
+
+    // alpha_s: volume-weighted average of the cells around each node.
+    {
+      const QGauss<dim> quadrature(2);
+      FEValues<dim>     values(
+        mapping, nodal_fe, quadrature, update_values | update_JxW_values);
+      NodalVector sums(nodal_owned, communicator);
+      for (const auto &cell : nodal_dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            values.reinit(cell);
+            const double a = alpha.local_element(faces.index(cell_of(cell)));
+            local          = 0;
+            for (const unsigned int q : values.quadrature_point_indices())
+              for (const unsigned int i : values.dof_indices())
+                local(i) += a * values.shape_value(i, q) * values.JxW(q);
+            cell->get_dof_indices(dof_indices);
+            nodal_constraints.distribute_local_to_global(local, dof_indices, sums);
+          }
+      sums.compress(VectorOperation::add);
+      NodalVector           solution(nodal_owned, communicator);
+      SolverControl         control(1000, 1e-10 * sums.l2_norm());
+      SolverCG<NodalVector> cg(control);
+      cg.solve(smoothing_matrix, solution, sums, smoothing_preconditioner);
+      nodal_constraints.distribute(solution);
+      diffused = solution;
+      divide_by_mass(sums, smoothed);
+    }
+
+    // kappa = -div n, tested: (kappa, w) = (n, grad w) - <n.nu, w>, lumped. At walls
+    // n.nu = cos(contact angle) where the interface meets them.
+    {
+      const QGauss<dim>     quadrature(2);
+      const QGauss<dim - 1> face_quadrature(2);
+      FEValues<dim>         values(mapping,
+                           nodal_fe,
+                           quadrature,
+                           update_values | update_gradients | update_JxW_values);
+      FEFaceValues<dim>     face_values(mapping,
+                                    nodal_fe,
+                                    face_quadrature,
+                                    update_values | update_gradients | update_JxW_values |
+                                      update_normal_vectors);
+      const double          wall_cosine =
+        std::cos(phase_parameters.contact_angle * numbers::PI / 180);
+      std::vector<Tensor<1, dim>> gradient(quadrature.size()),
+        face_gradient(face_quadrature.size());
+      NodalVector sums(nodal_owned, communicator);
+      for (const auto &cell : nodal_dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            // Far from any interface a is flat to round-off: no normal there.
+            const double threshold = 1e-12 / cell->diameter();
+            const auto   normal    = [threshold](const Tensor<1, dim> &g) {
+              const double size = g.norm();
+              return size > threshold ? g / size : Tensor<1, dim>();
+            };
+            values.reinit(cell);
+            values.get_function_gradients(diffused, gradient);
+            local = 0;
+            for (const unsigned int q : values.quadrature_point_indices())
+              {
+                const Tensor<1, dim> n = normal(gradient[q]);
+                for (const unsigned int i : values.dof_indices())
+                  local(i) += n * values.shape_grad(i, q) * values.JxW(q);
+              }
+            for (const unsigned int f : cell->face_indices())
+              if (cell->at_boundary(f))
+                {
+                  face_values.reinit(cell, f);
+                  face_values.get_function_gradients(diffused, face_gradient);
+                  const bool wall = is_wall(mesh, cell->face(f)->boundary_id());
+                  for (const unsigned int q : face_values.quadrature_point_indices())
+                    {
+                      const Tensor<1, dim> n = normal(face_gradient[q]);
+                      const double         n_nu =
+                        wall ? wall_cosine * n.norm() : n * face_values.normal_vector(q);
+                      for (const unsigned int i : face_values.dof_indices())
+                        local(i) -=
+                          n_nu * face_values.shape_value(i, q) * face_values.JxW(q);
+                    }
+                }
+            cell->get_dof_indices(dof_indices);
+            nodal_constraints.distribute_local_to_global(local, dof_indices, sums);
+          }
+      divide_by_mass(sums, curvature);
+    }
+
+    // phi from the profile of a (see the class documentation).
+    {
+      NodalVector distance(nodal_owned, communicator);
+      for (const auto i : nodal_owned)
+        {
+          const double a =
+            std::clamp(static_cast<double>(diffused[i]), 1e-300, 1 - 1e-16);
+          distance[i] = a > 0.5 ? -smoothing_length * std::log(2 * (1 - a))
+                                : smoothing_length * std::log(2 * a);
+        }
+      distance.compress(VectorOperation::insert);
+      level_set = distance;
+    }
+  }
+
+  template <int dim>
+  void PhaseField<dim>::update_diagnostics()
+  {
+    double volume = 0, lowest = std::numeric_limits<double>::max(),
+           highest = -std::numeric_limits<double>::max();
+    for (unsigned int i = 0; i < faces.n_owned; ++i)
+      {
+        const double a = alpha.local_element(i);
+        volume += a * faces.volume[i];
+        lowest  = std::min(lowest, a);
+        highest = std::max(highest, a);
+      }
+    current_diagnostics.water_volume = Utilities::MPI::sum(volume, communicator);
+    current_diagnostics.min_fraction = Utilities::MPI::min(lowest, communicator);
+    current_diagnostics.max_fraction = Utilities::MPI::max(highest, communicator);
+  }
+
+  template <int dim>
+  const typename PhaseField<dim>::Diagnostics &PhaseField<dim>::diagnostics() const
+  {
+    return current_diagnostics;
+  }
+
+  template <int dim>
+  void PhaseField<dim>::prepare_for_mesh_change()
+  {
+    transfer = std::make_unique<parallel::distributed::SolutionTransfer<dim, CellVector>>(
+      cell_dofs);
+    transfer->prepare_for_coarsening_and_refinement(alpha);
+  }
+
+  template <int dim>
+  void PhaseField<dim>::finish_mesh_change()
+  {
+    setup_dofs();
+    transfer->interpolate(alpha);
+    alpha.update_ghost_values();
+    transfer.reset();
+    update_derived_fields();
+    update_diagnostics();
+  }
+
+  template <int dim>
+  void PhaseField<dim>::prepare_for_checkpoint()
+  {
+    transfer = std::make_unique<parallel::distributed::SolutionTransfer<dim, CellVector>>(
+      cell_dofs);
+    transfer->prepare_for_serialization(alpha);
+  }
+
+  template <int dim>
+  void PhaseField<dim>::finish_checkpoint()
+  {
+    transfer.reset();
+  }
+
+  template <int dim>
+  void PhaseField<dim>::finish_restart()
+  {
+    setup_dofs();
+    transfer = std::make_unique<parallel::distributed::SolutionTransfer<dim, CellVector>>(
+      cell_dofs);
+    transfer->deserialize(alpha);
+    alpha.update_ghost_values();
+    transfer.reset();
+    update_derived_fields();
+    update_diagnostics();
+  }
+
+  template <int dim>
+  void PhaseField<dim>::add_output_fields(DataOut<dim, dim> &data_out) const
+  {
+    data_out.add_data_vector(cell_dofs, alpha, "water_fraction");
+    data_out.add_data_vector(nodal_dofs, level_set, "level_set");
+    data_out.add_data_vector(nodal_dofs, curvature, "curvature");
+  }
+
+  template <int dim>
+  void PhaseField<dim>::restore_inflow(const double inflow)
+  {
+    current_diagnostics.water_inflow = inflow;
+  }
+
+  template <int dim>
+  const PhaseParameters &PhaseField<dim>::parameters() const
+  {
+    return phase_parameters;
+  }
+
+  template class PhaseField<2>;
+  template class PhaseField<3>;
+} // namespace riprap
