@@ -374,7 +374,8 @@ namespace riprap {
 
     // BDF coefficients a0 u^(n+1) + a1 u^n + a2 u^(n-1) for a step ratio omega.
     double a0 = 1, a1 = -1, a2 = 0, extrapolation = 0;
-    if (steps_taken > 0)
+    // With a varying density the energy-consistent mass term above is first order.
+    if (steps_taken > 0 && coefficients->uniform_density())
       {
         const double omega = dt / previous_dt;
         a0                 = (1 + 2 * omega) / (1 + omega);
@@ -507,7 +508,8 @@ namespace riprap {
     typename FluidCoefficients<dim>::Values values, face_coefficients;
 
     // With a varying viscosity the transpose part of the stress couples the components.
-    const bool         full_stress = !coefficients->uniform_viscosity();
+    const bool         full_stress      = !coefficients->uniform_viscosity();
+    const bool         variable_density = !coefficients->uniform_density();
     FullMatrix<double> stress_coupling(full_stress ? n_dofs : 0,
                                        full_stress ? n_dofs : 0);
 
@@ -539,19 +541,39 @@ namespace riprap {
                   phi[b]      = fe_values.shape_value(dofs_of[b][0], q);
                   grad_phi[b] = fe_values.shape_grad(dofs_of[b][0], q);
                 }
-              const double rho = values.density[q];
-              const double JxW = fe_values.JxW(q);
-              const double reaction =
-                (rho * mass_coefficient + 0.5 * rho * advecting_divergence[q] +
-                 values.penalty[q]) *
-                JxW;
-              const Tensor<1, dim> convection = rho * advecting[q] * JxW;
+              const double         rho        = values.density[q];
+              const double         JxW        = fe_values.JxW(q);
               const double         mu_JxW     = values.viscosity[q] * JxW;
-              for (unsigned int i = 0; i < n_base; ++i)
-                for (unsigned int j = 0; j < n_base; ++j)
-                  scalar_matrix(i, j) +=
-                    phi[i] * (reaction * phi[j] + convection * grad_phi[j]) +
-                    mu_JxW * (grad_phi[i] * grad_phi[j]);
+              const Tensor<1, dim> convection = rho * advecting[q] * JxW;
+              if (variable_density)
+                {
+                  // Guermond & Quartapelle (2000): the mass (rho^n + rho^(n+1)) / 2 on
+                  // u^(n+1) against rho^n on u^n, and the skew-symmetric convection
+                  // rho/2 (u*.grad u . v - u*.grad v . u), so that a cell whose density
+                  // grows does not gain kinetic energy from nowhere.
+                  const double reaction =
+                    (0.5 * (rho + values.previous_density[q]) * mass_coefficient +
+                     values.penalty[q]) *
+                    JxW;
+                  for (unsigned int i = 0; i < n_base; ++i)
+                    for (unsigned int j = 0; j < n_base; ++j)
+                      scalar_matrix(i, j) += reaction * phi[i] * phi[j] +
+                                             0.5 * (phi[i] * (convection * grad_phi[j]) -
+                                                    phi[j] * (convection * grad_phi[i])) +
+                                             mu_JxW * (grad_phi[i] * grad_phi[j]);
+                }
+              else
+                {
+                  const double reaction =
+                    (rho * mass_coefficient + 0.5 * rho * advecting_divergence[q] +
+                     values.penalty[q]) *
+                    JxW;
+                  for (unsigned int i = 0; i < n_base; ++i)
+                    for (unsigned int j = 0; j < n_base; ++j)
+                      scalar_matrix(i, j) +=
+                        phi[i] * (reaction * phi[j] + convection * grad_phi[j]) +
+                        mu_JxW * (grad_phi[i] * grad_phi[j]);
+                }
               if (full_stress)
                 for (unsigned int i = 0; i < n_base; ++i)
                   for (unsigned int j = 0; j < n_base; ++j)
@@ -560,8 +582,10 @@ namespace riprap {
                         stress_coupling(dofs_of[i][c], dofs_of[j][d]) +=
                           mu_JxW * grad_phi[j][c] * grad_phi[i][d];
 
+              const double history_density =
+                variable_density ? values.previous_density[q] : rho;
               const Tensor<1, dim> force =
-                (rho * history[q] + values.body_force[q] +
+                (history_density * history[q] + values.body_force[q] +
                  values.penalty[q] * values.penalty_velocity[q]) *
                 JxW;
               for (unsigned int b = 0; b < n_base; ++b)
@@ -603,9 +627,13 @@ namespace riprap {
                         const double phi_b = face_values.shape_value(dofs_of[b][0], q);
                         for (unsigned int c = 0; c < dim; ++c)
                           local_rhs(dofs_of[b][c]) -= pressure * normal[c] * phi_b * JxW;
+                        // The skew form's boundary term rho/2 (u*.n) adds to it.
+                        const double boundary_flux = variable_density
+                                                       ? 0.5 * rho * (inflow + flux)
+                                                       : 0.5 * rho * inflow;
                         for (unsigned int j = 0; j < n_base; ++j)
                           scalar_matrix(b, j) +=
-                            0.5 * rho * inflow * phi_b *
+                            boundary_flux * phi_b *
                             face_values.shape_value(dofs_of[j][0], q) * JxW;
                       }
                   }

@@ -39,8 +39,18 @@ namespace riprap {
                       "(0: no limit).");
     prm.declare_entry("indicators",
                       "kelly velocity",
-                      List(Selection("kelly velocity")),
-                      "Refinement indicators, each scaled to a maximum of 1 and summed.");
+                      List(Selection("kelly velocity|free surface")),
+                      "Refinement indicators: 'kelly velocity' (scaled to a maximum of "
+                      "1, summed with the other such indicators, the top and bottom "
+                      "fractions flagged) and the band 'free surface' (cells near "
+                      "alpha_1 = 1/2 at max level, the rest coarsened unless another "
+                      "indicator keeps them).");
+    prm.declare_entry("free surface band cells",
+                      "3",
+                      Integer(1, 100),
+                      "Half-width of the free-surface band in cells of max level; it "
+                      "must exceed the distance the surface travels between two "
+                      "adaptations ('every' steps at the CFL number).");
   }
 
   template <int dim>
@@ -48,13 +58,14 @@ namespace riprap {
   {
     auto            &prm = file.handler();
     ScopedSubsection section(prm, "refinement");
-    every            = prm.get_integer("every");
-    minimum_level    = prm.get_integer("min level");
-    maximum_level    = prm.get_integer("max level");
-    refine_fraction  = prm.get_double("refine fraction");
-    coarsen_fraction = prm.get_double("coarsen fraction");
-    max_cells        = prm.get_integer("max cells");
-    requested        = split_list(prm.get("indicators"), ',');
+    every                   = prm.get_integer("every");
+    minimum_level           = prm.get_integer("min level");
+    maximum_level           = prm.get_integer("max level");
+    refine_fraction         = prm.get_double("refine fraction");
+    coarsen_fraction        = prm.get_double("coarsen fraction");
+    max_cells               = prm.get_integer("max cells");
+    requested               = split_list(prm.get("indicators"), ',');
+    free_surface_band_cells = prm.get_integer("free surface band cells");
     if (minimum_level > maximum_level)
       file.fail("refinement/min level",
                 "min level " + std::to_string(minimum_level) + " is above max level " +
@@ -75,12 +86,24 @@ namespace riprap {
   }
 
   template <int dim>
+  void AdaptiveRefinement<dim>::add_band(const std::string &name, const Band &band)
+  {
+    if (std::find(requested.begin(), requested.end(), name) != requested.end())
+      bands.emplace_back(name, band);
+  }
+
+  template <int dim>
   void AdaptiveRefinement<dim>::check_indicators(const ParameterFile &file) const
   {
     if (every == 0)
       return;
     for (const auto &name : requested)
-      if (std::none_of(indicators.begin(), indicators.end(), [&](const auto &entry) {
+      if (std::none_of(indicators.begin(),
+                       indicators.end(),
+                       [&](const auto &entry) {
+                         return entry.first == name;
+                       }) &&
+          std::none_of(bands.begin(), bands.end(), [&](const auto &entry) {
             return entry.first == name;
           }))
         file.fail("refinement/indicators",
@@ -91,6 +114,12 @@ namespace riprap {
   bool AdaptiveRefinement<dim>::due(const unsigned int step) const
   {
     return every > 0 && step % every == 0;
+  }
+
+  template <int dim>
+  unsigned int AdaptiveRefinement<dim>::initial_adaptations() const
+  {
+    return every > 0 && !bands.empty() ? maximum_level : 0;
   }
 
   template <int dim>
@@ -109,13 +138,38 @@ namespace riprap {
           total.add(1.0 / largest, single);
       }
 
-    dealii::parallel::distributed::GridRefinement::refine_and_coarsen_fixed_number(
-      triangulation,
-      total,
-      refine_fraction,
-      coarsen_fraction,
-      max_cells > 0 ? dealii::types::global_cell_index(max_cells)
-                    : std::numeric_limits<dealii::types::global_cell_index>::max());
+    if (!indicators.empty())
+      dealii::parallel::distributed::GridRefinement::refine_and_coarsen_fixed_number(
+        triangulation,
+        total,
+        refine_fraction,
+        coarsen_fraction,
+        max_cells > 0 ? dealii::types::global_cell_index(max_cells)
+                      : std::numeric_limits<dealii::types::global_cell_index>::max());
+
+    if (!bands.empty())
+      {
+        dealii::Vector<float> in_band(triangulation.n_active_cells());
+        dealii::Vector<float> band(triangulation.n_active_cells());
+        for (const auto &entry : bands)
+          {
+            band = 0;
+            entry.second(free_surface_band_cells, maximum_level, band);
+            for (unsigned int i = 0; i < band.size(); ++i)
+              in_band[i] = std::max(in_band[i], band[i]);
+          }
+        for (const auto &cell : triangulation.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              if (in_band[cell->active_cell_index()] > 0)
+                {
+                  cell->clear_coarsen_flag();
+                  cell->set_refine_flag();
+                }
+              else if (indicators.empty())
+                cell->set_coarsen_flag();
+            }
+      }
 
     for (const auto &cell : triangulation.active_cell_iterators())
       if (cell->is_locally_owned())

@@ -178,6 +178,12 @@ namespace riprap {
     refinement.add_indicator("kelly velocity", [this](Vector<float> &indicator) {
       flow->estimate_velocity_error(indicator);
     });
+    if (two_phase)
+      refinement.add_band(
+        "free surface",
+        [this](const unsigned int cells, const unsigned int level, Vector<float> &band) {
+          phase->free_surface_band(cells, level, band);
+        });
 
     control.parse_parameters(file);
     {
@@ -258,6 +264,7 @@ namespace riprap {
     if (two_phase)
       for (const char *column : {"water_volume",
                                  "water_inflow",
+                                 "volume_balance",
                                  "min_fraction",
                                  "max_fraction",
                                  "phase_courant"})
@@ -328,12 +335,23 @@ namespace riprap {
         restart();
         return;
       }
-    flow->setup_dofs();
     if (phase)
       {
-        phase->setup_dofs();
-        phase->set_initial_water(water_indicator<dim>(phase_parameters.initial_water));
+        // The initial water is sampled again on each mesh, so that the band starts at
+        // the finest level with exact cell fractions.
+        const auto is_water = water_indicator<dim>(phase_parameters.initial_water);
+        for (unsigned int i = 0; i <= refinement.initial_adaptations(); ++i)
+          {
+            if (i > 0)
+              {
+                refinement.mark_cells(triangulation);
+                triangulation.execute_coarsening_and_refinement();
+              }
+            phase->setup_dofs();
+            phase->set_initial_water(is_water);
+          }
       }
+    flow->setup_dofs();
     auto velocity = make_function<dim>(fluid_parameters.initial_velocity, dim);
     auto pressure = make_function<dim>(fluid_parameters.initial_pressure, 1);
     velocity->set_time(time_control.current_time());
@@ -360,13 +378,13 @@ namespace riprap {
     for (const auto &piece : split_list(values.at("fluid history"), ' '))
       if (!piece.empty())
         history.push_back(std::stod(piece));
-    flow->restore_history(history);
-    flow->finish_restart();
     if (phase)
       {
         phase->finish_restart();
-        phase->restore_inflow(number("water inflow"));
+        phase->restore_balance(number("initial water volume"), number("water inflow"));
       }
+    flow->restore_history(history);
+    flow->finish_restart();
     time_control.restore(
       number("time"), static_cast<unsigned int>(number("step")), number("previous step"));
     next_output_time = number("next output time");
@@ -388,9 +406,10 @@ namespace riprap {
     TimerOutput::Scope scope(*timer, "checkpoint");
     CheckpointStore    store(control.output_directory, communicator);
     const std::string  prefix = store.begin();
-    flow->prepare_for_checkpoint();
+    // Attached in the order in which restart() takes them back.
     if (phase)
       phase->prepare_for_checkpoint();
+    flow->prepare_for_checkpoint();
     triangulation.save(prefix);
     flow->finish_checkpoint();
     if (phase)
@@ -403,7 +422,10 @@ namespace riprap {
     values["next output time"] = exact_text(next_output_time);
     values["csv rows"]         = exact_text(series->n_rows());
     if (phase)
-      values["water inflow"] = exact_text(phase->diagnostics().water_inflow);
+      {
+        values["water inflow"]         = exact_text(phase->diagnostics().water_inflow);
+        values["initial water volume"] = exact_text(phase->diagnostics().initial_volume);
+      }
     std::string history;
     for (const double value : flow->history())
       history += exact_text(value) + " ";
@@ -418,13 +440,14 @@ namespace riprap {
     TimerOutput::Scope scope(*timer, "mesh: refine");
     refinement.mark_cells(triangulation);
     triangulation.prepare_coarsening_and_refinement();
-    flow->prepare_for_mesh_change();
+    // The phase first: the flow evaluates the mixture when it takes its new mesh.
     if (phase)
       phase->prepare_for_mesh_change();
+    flow->prepare_for_mesh_change();
     triangulation.execute_coarsening_and_refinement();
-    flow->finish_mesh_change();
     if (phase)
       phase->finish_mesh_change();
+    flow->finish_mesh_change();
   }
 
   template <int dim>
@@ -468,6 +491,7 @@ namespace riprap {
         row.insert(row.end(),
                    {phase_diagnostics.water_volume,
                     phase_diagnostics.water_inflow,
+                    phase_diagnostics.volume_balance,
                     phase_diagnostics.min_fraction,
                     phase_diagnostics.max_fraction,
                     phase_diagnostics.courant});

@@ -26,9 +26,12 @@ namespace riprap {
       body_force->set_time(time);
     for (unsigned int q = 0; q < n; ++q)
       {
-        const double alpha = phase_values.water[q];
+        const double alpha    = phase_values.water[q];
+        const double previous = phase_values.previous_water[q];
         values.density[q] =
           alpha * parameters.water_density + (1 - alpha) * parameters.air_density;
+        values.previous_density[q] =
+          previous * parameters.water_density + (1 - previous) * parameters.air_density;
         values.viscosity[q] =
           alpha * parameters.water_viscosity + (1 - alpha) * parameters.air_viscosity;
         values.body_force[q] = (values.density[q] - parameters.air_density) * gravity +
@@ -51,6 +54,12 @@ namespace riprap {
   bool Mixture<dim>::uniform_viscosity() const
   {
     return parameters.water_viscosity == parameters.air_viscosity;
+  }
+
+  template <int dim>
+  bool Mixture<dim>::uniform_density() const
+  {
+    return parameters.water_density == parameters.air_density;
   }
 
   template class Mixture<2>;

@@ -51,6 +51,7 @@ namespace riprap {
     faces.reinit(cell_dofs, mapping);
     face_fluxes.reinit(faces, communicator);
     alpha.reinit(faces.partitioner);
+    previous_alpha.reinit(faces.partitioner);
     flux.clear();
     flux_rate = 0;
 
@@ -155,8 +156,12 @@ namespace riprap {
           alpha.local_element(faces.index(cell)) = water / total;
         }
     alpha.update_ghost_values();
+    previous_alpha = alpha;
     update_derived_fields();
+    current_diagnostics.water_inflow = 0;
     update_diagnostics();
+    current_diagnostics.initial_volume = current_diagnostics.water_volume;
+    current_diagnostics.volume_balance = 0;
   }
 
   template <int dim>
@@ -224,6 +229,7 @@ namespace riprap {
 
     // Heun's method (SSP-RK2): each stage is bounded, so is their mean; it halves the
     // shape error of a single explicit step at the same Courant number.
+    previous_alpha    = alpha;
     CellVector start  = alpha;
     double     inflow = transport_stage(dt, centre_gradient);
     inflow += transport_stage(dt, centre_gradient);
@@ -395,12 +401,40 @@ namespace riprap {
     values.curvature.resize(n);
     values.gradient.resize(n);
     // Traces below 1e-6 of water in a cell of air (or of air in water) do not count.
-    const double trace = 1e-6;
-    std::fill(values.water.begin(),
-              values.water.end(),
-              std::clamp((fraction(cell) - trace) / (1 - 2 * trace), 0.0, 1.0));
+    const double       trace = 1e-6;
+    const unsigned int index = faces.index(cell_of(cell));
+    const auto         seen  = [trace](const double a) {
+      return std::clamp((a - trace) / (1 - 2 * trace), 0.0, 1.0);
+    };
+    values.previous_water.resize(n);
+    std::fill(values.water.begin(), values.water.end(), seen(alpha.local_element(index)));
+    std::fill(values.previous_water.begin(),
+              values.previous_water.end(),
+              seen(previous_alpha.local_element(index)));
     evaluator->get_function_values(curvature, values.curvature);
     evaluator->get_function_gradients(smoothed, values.gradient);
+  }
+
+  template <int dim>
+  void PhaseField<dim>::free_surface_band(const unsigned int     cells,
+                                          const unsigned int     level,
+                                          dealii::Vector<float> &band) const
+  {
+    dealii::Vector<double> phi(nodal_fe.n_dofs_per_cell());
+    for (const auto &cell : nodal_dofs.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          cell->get_dof_values(level_set, phi);
+          const double finest =
+            cell->minimum_vertex_distance() /
+            std::pow(2.0, std::max(0, static_cast<int>(level) - cell->level()));
+          const bool cut = *std::min_element(phi.begin(), phi.end()) <= 0 &&
+                           *std::max_element(phi.begin(), phi.end()) >= 0;
+          double nearest = std::numeric_limits<double>::max();
+          for (const double value : phi)
+            nearest = std::min(nearest, std::abs(value));
+          band[cell->active_cell_index()] = cut || nearest < cells * finest ? 1 : 0;
+        }
   }
 
   template <int dim>
@@ -537,6 +571,11 @@ namespace riprap {
     current_diagnostics.water_volume = Utilities::MPI::sum(volume, communicator);
     current_diagnostics.min_fraction = Utilities::MPI::min(lowest, communicator);
     current_diagnostics.max_fraction = Utilities::MPI::max(highest, communicator);
+    const auto &d                    = current_diagnostics;
+    current_diagnostics.volume_balance =
+      d.initial_volume > 0
+        ? (d.water_volume - d.initial_volume - d.water_inflow) / d.initial_volume
+        : 0;
   }
 
   template <int dim>
@@ -559,6 +598,7 @@ namespace riprap {
     setup_dofs();
     transfer->interpolate(alpha);
     alpha.update_ghost_values();
+    previous_alpha = alpha;
     transfer.reset();
     update_derived_fields();
     update_diagnostics();
@@ -586,6 +626,7 @@ namespace riprap {
       cell_dofs);
     transfer->deserialize(alpha);
     alpha.update_ghost_values();
+    previous_alpha = alpha;
     transfer.reset();
     update_derived_fields();
     update_diagnostics();
@@ -600,9 +641,11 @@ namespace riprap {
   }
 
   template <int dim>
-  void PhaseField<dim>::restore_inflow(const double inflow)
+  void PhaseField<dim>::restore_balance(const double initial_volume, const double inflow)
   {
-    current_diagnostics.water_inflow = inflow;
+    current_diagnostics.initial_volume = initial_volume;
+    current_diagnostics.water_inflow   = inflow;
+    update_diagnostics();
   }
 
   template <int dim>

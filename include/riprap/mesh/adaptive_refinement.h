@@ -14,15 +14,19 @@ namespace riprap {
    * Adaptive refinement between levels: every `every` steps the indicators that the
    * scene has plugged in are evaluated, each scaled to a maximum of 1 and summed, and
    * the top and bottom fractions of cells are flagged, within `min level` and
-   * `max level`. The indicators are functions filling one value per active cell, so
-   * that this module knows no field (Kelly on velocity now; particle and free-surface
-   * bands later).
+   * `max level`; bands (the free surface) then hold their cells at `max level`. The
+   * indicators are functions filling one value per active cell, so that this module knows
+   * no field (Kelly on velocity now; particle and free-surface bands later).
    */
   template <int dim>
   class AdaptiveRefinement
   {
   public:
     using Indicator = std::function<void(dealii::Vector<float> &)>;
+    /// A band: fills 1 for the active cells that must be at `max level`, 0 elsewhere,
+    /// given the band's half-width in cells of that level and the level.
+    using Band = std::function<void(
+      unsigned int cells, unsigned int level, dealii::Vector<float> &)>;
 
     static void declare_parameters(dealii::ParameterHandler &prm);
     void        parse_parameters(const ParameterFile &file);
@@ -30,10 +34,19 @@ namespace riprap {
     /// Indicators named in `indicators` that the scene can provide.
     void add_indicator(const std::string &name, const Indicator &indicator);
 
+    /// A band named in `indicators` that the scene can provide: the cells in it are
+    /// refined to `max level` and kept there; without a fraction-based indicator the
+    /// cells outside every band are coarsened.
+    void add_band(const std::string &name, const Band &band);
+
     /// Check that every indicator asked for in the file was provided.
     void check_indicators(const ParameterFile &file) const;
 
     bool due(unsigned int step) const;
+
+    /// Adaptations that bring a band from the coarse mesh to `max level`, for the
+    /// initial state (0 without bands).
+    unsigned int initial_adaptations() const;
 
     /// Set refine and coarsen flags on @p triangulation (execution is the caller's).
     void mark_cells(
@@ -48,5 +61,7 @@ namespace riprap {
     unsigned int                                   max_cells        = 0;
     std::vector<std::string>                       requested;
     std::vector<std::pair<std::string, Indicator>> indicators;
+    std::vector<std::pair<std::string, Band>>      bands;
+    unsigned int                                   free_surface_band_cells = 3;
   };
 } // namespace riprap

@@ -99,6 +99,7 @@ namespace riprap {
       /// alpha_1 as the momentum equation sees it: the cell's mean, with traces of
       /// less than 1e-6 of one phase in a cell of the other taken as pure.
       std::vector<double>                 water;
+      std::vector<double>                 previous_water; ///< before the last step
       std::vector<double>                 curvature;
       std::vector<dealii::Tensor<1, dim>> gradient; ///< grad alpha_s, the CSF delta
     };
@@ -118,12 +119,24 @@ namespace riprap {
       const dealii::Quadrature<dim>                                   &unit_points,
       PointValues                                                     &values) const;
 
+    /**
+     * 1 for the active cells within @p cells cells of @p level (the finest) of the
+     * surface phi = 0, or cut by it: the free-surface refinement band.
+     */
+    void free_surface_band(unsigned int           cells,
+                           unsigned int           level,
+                           dealii::Vector<float> &band) const;
+
     struct Diagnostics
     {
-      double       water_volume          = 0;
-      double       min_fraction          = 0;
-      double       max_fraction          = 0;
-      double       water_inflow          = 0; ///< through the boundary since the start
+      double water_volume   = 0;
+      double min_fraction   = 0;
+      double max_fraction   = 0;
+      double water_inflow   = 0; ///< through the boundary since the start
+      double initial_volume = 0; ///< of the initial water
+      /// (water_volume - initial_volume - water_inflow) / initial_volume: 0 up to
+      /// round-off, the conservation of the transport and of the mesh changes.
+      double       volume_balance        = 0;
       double       courant               = 0; ///< of the last step
       unsigned int correction_iterations = 0;
     };
@@ -140,8 +153,8 @@ namespace riprap {
     /// water_fraction (cells), level_set and curvature (nodal).
     void add_output_fields(dealii::DataOut<dim, dim> &data_out) const;
 
-    /// The water inflow since the start, from a checkpoint.
-    void restore_inflow(double inflow);
+    /// The initial volume and the inflow since the start, from a checkpoint.
+    void restore_balance(double initial_volume, double inflow);
 
     const PhaseParameters &parameters() const;
 
@@ -175,7 +188,7 @@ namespace riprap {
     double                                 finest_cell = 0; ///< smallest vertex distance
     std::unique_ptr<dealii::Function<dim>> inflow_fraction;
 
-    CellVector  alpha;
+    CellVector  alpha, previous_alpha;
     NodalVector smoothed, diffused, curvature, level_set;       // ghosted
     NodalVector lumped_mass;                                    // owned
     dealii::TrilinosWrappers::SparseMatrix    smoothing_matrix; // M + eps^2 K
