@@ -6,14 +6,19 @@ namespace riprap {
   {
     using namespace dealii::Patterns;
     ScopedSubsection section(prm, "fluid");
-    prm.declare_entry("density", "1000", Double(), "Fluid density rho [kg/m^3].");
-    prm.declare_entry("viscosity", "1e-3", Double(), "Dynamic viscosity mu [Pa s].");
+    prm.declare_entry(
+      "density", "1000", Double(), "Fluid density rho [kg/m^3] of a single-phase scene.");
+    prm.declare_entry("viscosity",
+                      "1e-3",
+                      Double(),
+                      "Dynamic viscosity mu [Pa s] of a single-phase scene.");
     prm.declare_entry(
       "gravity",
       "0, 0",
       List(Double(), 2, 3),
       "Gravitational acceleration [m/s^2]. The pressure solved for is "
-      "p_rgh = p - rho g.x, so gravity drives no flow at uniform density.");
+      "p_rgh = p - rho g.x (rho: the air's density in a two-phase scene), so "
+      "gravity drives no flow at uniform density.");
     prm.declare_entry("body force",
                       "0; 0",
                       Anything(),

@@ -208,6 +208,12 @@ namespace riprap {
         }
   }
 
+  bool MeshParameters::is_impermeable(const dealii::types::boundary_id id) const
+  {
+    const BoundaryType type = boundaries.at(id).type;
+    return type == BoundaryType::wall || type == BoundaryType::slip;
+  }
+
   bool MeshParameters::has_boundary_type(const BoundaryType wanted) const
   {
     for (const auto &entry : boundaries)

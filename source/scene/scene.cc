@@ -172,6 +172,11 @@ namespace riprap {
     if (two_phase)
       {
         phase_parameters.parse_parameters(file, dim);
+        for (const char *key : {"fluid/density", "fluid/viscosity"})
+          if (file.line_of(key) != 0)
+            file.fail(key,
+                      "a two-phase scene takes density and viscosity from 'water' and "
+                      "'air' in subsection phases");
         if (mesh.has_boundary_type(BoundaryType::periodic))
           file.fail("phases", "two-phase scenes do not support periodic boundaries yet");
       }

@@ -11,12 +11,6 @@ namespace riprap {
   using namespace dealii;
 
   namespace {
-    bool carries_no_flux(const MeshParameters &mesh, const types::boundary_id id)
-    {
-      const BoundaryType type = mesh.boundaries.at(id).type;
-      return type == BoundaryType::wall || type == BoundaryType::slip;
-    }
-
     bool is_open(const MeshParameters &mesh, const types::boundary_id id)
     {
       return mesh.boundaries.at(id).type == BoundaryType::open;
@@ -115,8 +109,7 @@ namespace riprap {
     for (unsigned int k = 0; k < faces.faces.size(); ++k)
       {
         const auto &face = faces.faces[k];
-        if (face.second == CellFaces<dim>::no_cell &&
-            carries_no_flux(mesh, face.boundary))
+        if (face.second == CellFaces<dim>::no_cell && mesh.is_impermeable(face.boundary))
           continue;
         const typename DoFHandler<dim>::active_cell_iterator cell(
           &triangulation, face.cell->level(), face.cell->index(), &velocity_dofs);

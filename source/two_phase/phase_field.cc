@@ -14,14 +14,6 @@
 namespace riprap {
   using namespace dealii;
 
-  namespace {
-    bool is_wall(const MeshParameters &mesh, const types::boundary_id id)
-    {
-      const BoundaryType type = mesh.boundaries.at(id).type;
-      return type == BoundaryType::wall || type == BoundaryType::slip;
-    }
-  } // namespace
-
   template <int dim>
   PhaseField<dim>::PhaseField(
     const parallel::distributed::Triangulation<dim> &triangulation,
@@ -266,7 +258,7 @@ namespace riprap {
         const double a_P  = alpha.local_element(face.first);
         if (face.second == CellFaces<dim>::no_cell)
           {
-            if (is_wall(mesh, face.boundary))
+            if (mesh.is_impermeable(face.boundary))
               low[k] = 0;
             else if (F >= 0)
               low[k] = F * a_P;
@@ -524,7 +516,7 @@ namespace riprap {
                 {
                   face_values.reinit(cell, f);
                   face_values.get_function_gradients(diffused, face_gradient);
-                  const bool wall = is_wall(mesh, cell->face(f)->boundary_id());
+                  const bool wall = mesh.is_impermeable(cell->face(f)->boundary_id());
                   for (const unsigned int q : face_values.quadrature_point_indices())
                     {
                       const Tensor<1, dim> n = normal(face_gradient[q]);
@@ -597,6 +589,12 @@ namespace riprap {
   {
     setup_dofs();
     transfer->interpolate(alpha);
+    take_transferred_fraction();
+  }
+
+  template <int dim>
+  void PhaseField<dim>::take_transferred_fraction()
+  {
     alpha.update_ghost_values();
     previous_alpha = alpha;
     transfer.reset();
@@ -625,11 +623,7 @@ namespace riprap {
     transfer = std::make_unique<parallel::distributed::SolutionTransfer<dim, CellVector>>(
       cell_dofs);
     transfer->deserialize(alpha);
-    alpha.update_ghost_values();
-    previous_alpha = alpha;
-    transfer.reset();
-    update_derived_fields();
-    update_diagnostics();
+    take_transferred_fraction();
   }
 
   template <int dim>

@@ -51,6 +51,9 @@ namespace riprap {
 
     bool has_boundary_type(BoundaryType type) const;
 
+    /// Whether nothing crosses the boundary @p id (a wall or a slip wall).
+    bool is_impermeable(dealii::types::boundary_id id) const;
+
     Type                                                    type = Type::box;
     std::vector<double>                                     box_lower;
     std::vector<double>                                     box_upper;

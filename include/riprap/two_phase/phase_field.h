@@ -165,7 +165,9 @@ namespace riprap {
     double transport_stage(double                                     dt,
                            const std::vector<dealii::Tensor<1, dim>> &centre_gradient);
     void   update_derived_fields();
-    void   update_diagnostics();
+    /// After a transfer into alpha: ghosts, derived fields, diagnostics.
+    void take_transferred_fraction();
+    void update_diagnostics();
 
     const dealii::parallel::distributed::Triangulation<dim> &triangulation;
     const dealii::Mapping<dim>                              &mapping;
