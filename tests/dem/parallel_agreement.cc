@@ -13,7 +13,7 @@ int main(int argc, char **argv)
   riprap_tests::Harness       test(argc, argv);
   const riprap::ParameterFile file =
     riprap::read_scene_file(RIPRAP_SOURCE_DIR "/tests/dem/falling_rocks.prm");
-  riprap::DemScene            scene(file, MPI_COMM_WORLD);
+  riprap::DemScene scene(file, MPI_COMM_WORLD);
   test.check("scene runs", scene.run() == 0);
   const auto &clumps = scene.particles().clumps();
   // Collective: every rank takes part.
