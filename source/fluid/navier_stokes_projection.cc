@@ -507,6 +507,12 @@ namespace riprap {
     std::vector<Tensor<1, dim>>             face_advecting(face_quadrature.size());
     typename FluidCoefficients<dim>::Values values, face_coefficients;
 
+    // The face quadratures in the cell's reference coordinates, for the coefficients.
+    std::vector<Quadrature<dim>> face_points;
+    for (const unsigned int f : GeometryInfo<dim>::face_indices())
+      face_points.push_back(QProjector<dim>::project_to_face(
+        ReferenceCells::get_hypercube<dim>(), face_quadrature, f));
+
     // With a varying viscosity the transpose part of the stress couples the components.
     const bool         full_stress      = !coefficients->uniform_viscosity();
     const bool         variable_density = !coefficients->uniform_density();
@@ -545,35 +551,24 @@ namespace riprap {
               const double         JxW        = fe_values.JxW(q);
               const double         mu_JxW     = values.viscosity[q] * JxW;
               const Tensor<1, dim> convection = rho * advecting[q] * JxW;
-              if (variable_density)
-                {
-                  // Guermond & Quartapelle (2000): the mass (rho^n + rho^(n+1)) / 2 on
-                  // u^(n+1) against rho^n on u^n, and the skew-symmetric convection
-                  // rho/2 (u*.grad u . v - u*.grad v . u), so that a cell whose density
-                  // grows does not gain kinetic energy from nowhere.
-                  const double reaction =
-                    (0.5 * (rho + values.previous_density[q]) * mass_coefficient +
-                     values.penalty[q]) *
-                    JxW;
-                  for (unsigned int i = 0; i < n_base; ++i)
-                    for (unsigned int j = 0; j < n_base; ++j)
-                      scalar_matrix(i, j) += reaction * phi[i] * phi[j] +
-                                             0.5 * (phi[i] * (convection * grad_phi[j]) -
-                                                    phi[j] * (convection * grad_phi[i])) +
-                                             mu_JxW * (grad_phi[i] * grad_phi[j]);
-                }
-              else
-                {
-                  const double reaction =
-                    (rho * mass_coefficient + 0.5 * rho * advecting_divergence[q] +
-                     values.penalty[q]) *
-                    JxW;
-                  for (unsigned int i = 0; i < n_base; ++i)
-                    for (unsigned int j = 0; j < n_base; ++j)
-                      scalar_matrix(i, j) +=
-                        phi[i] * (reaction * phi[j] + convection * grad_phi[j]) +
-                        mu_JxW * (grad_phi[i] * grad_phi[j]);
-                }
+              // A varying density takes the form of Guermond & Quartapelle (2000): the
+              // mass (rho^n + rho^(n+1)) / 2 on u^(n+1) against rho^n on u^n, and the
+              // skew-symmetric convection rho/2 (u*.grad u . v - u*.grad v . u), so that
+              // a cell whose density grows does not gain kinetic energy from nowhere.
+              const double mass =
+                variable_density ? 0.5 * (rho + values.previous_density[q]) : rho;
+              const double reaction =
+                (mass * mass_coefficient +
+                 (variable_density ? 0 : 0.5 * rho * advecting_divergence[q]) +
+                 values.penalty[q]) *
+                JxW;
+              const double forward = variable_density ? 0.5 : 1, backward = 1 - forward;
+              for (unsigned int i = 0; i < n_base; ++i)
+                for (unsigned int j = 0; j < n_base; ++j)
+                  scalar_matrix(i, j) += reaction * phi[i] * phi[j] +
+                                         forward * phi[i] * (convection * grad_phi[j]) -
+                                         backward * phi[j] * (convection * grad_phi[i]) +
+                                         mu_JxW * (grad_phi[i] * grad_phi[j]);
               if (full_stress)
                 for (unsigned int i = 0; i < n_base; ++i)
                   for (unsigned int j = 0; j < n_base; ++j)
@@ -605,13 +600,11 @@ namespace riprap {
                 face_values.reinit(cell, f);
                 face_values[velocities].get_function_values(extrapolated_velocity_ghosted,
                                                             face_advecting);
-                coefficients->evaluate(
-                  cell,
-                  QProjector<dim>::project_to_face(
-                    ReferenceCells::get_hypercube<dim>(), face_quadrature, f),
-                  face_values.get_quadrature_points(),
-                  time,
-                  face_coefficients);
+                coefficients->evaluate(cell,
+                                       face_points[f],
+                                       face_values.get_quadrature_points(),
+                                       time,
+                                       face_coefficients);
                 for (const unsigned int q : face_values.quadrature_point_indices())
                   {
                     const Tensor<1, dim> normal = face_values.normal_vector(q);

@@ -22,21 +22,28 @@ namespace riprap {
     const unsigned int n = points.size();
     values.resize(n);
     phase.point_values(cell, unit_points, phase_values);
+    const auto mix = [](const double alpha, const double water, const double air) {
+      return alpha * water + (1 - alpha) * air;
+    };
+    const double rho =
+      mix(phase_values.water, parameters.water_density, parameters.air_density);
+    const double previous_rho =
+      mix(phase_values.previous_water, parameters.water_density, parameters.air_density);
+    const double mu =
+      mix(phase_values.water, parameters.water_viscosity, parameters.air_viscosity);
+    const dealii::Tensor<1, dim> buoyancy  = (rho - parameters.air_density) * gravity;
+    const bool                   capillary = !phase_values.curvature.empty();
     if (body_force)
       body_force->set_time(time);
     for (unsigned int q = 0; q < n; ++q)
       {
-        const double alpha    = phase_values.water[q];
-        const double previous = phase_values.previous_water[q];
-        values.density[q] =
-          alpha * parameters.water_density + (1 - alpha) * parameters.air_density;
-        values.previous_density[q] =
-          previous * parameters.water_density + (1 - previous) * parameters.air_density;
-        values.viscosity[q] =
-          alpha * parameters.water_viscosity + (1 - alpha) * parameters.air_viscosity;
-        values.body_force[q] = (values.density[q] - parameters.air_density) * gravity +
-                               parameters.surface_tension * phase_values.curvature[q] *
-                                 phase_values.gradient[q];
+        values.density[q]          = rho;
+        values.previous_density[q] = previous_rho;
+        values.viscosity[q]        = mu;
+        values.body_force[q]       = buoyancy;
+        if (capillary)
+          values.body_force[q] += parameters.surface_tension * phase_values.curvature[q] *
+                                  phase_values.gradient[q];
         if (body_force)
           for (unsigned int d = 0; d < dim; ++d)
             values.body_force[q][d] += body_force->value(points[q], d);

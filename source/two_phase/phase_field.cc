@@ -59,23 +59,6 @@ namespace riprap {
     level_set.reinit(nodal_owned, nodal_relevant, communicator);
     lumped_mass.reinit(nodal_owned, communicator);
 
-    const QGauss<dim> quadrature(2);
-    FEValues<dim>     values(
-      mapping, nodal_fe, quadrature, update_values | update_JxW_values);
-    dealii::Vector<double>               local(nodal_fe.n_dofs_per_cell());
-    std::vector<types::global_dof_index> dof_indices(nodal_fe.n_dofs_per_cell());
-    for (const auto &cell : nodal_dofs.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          values.reinit(cell);
-          local = 0;
-          for (const unsigned int q : values.quadrature_point_indices())
-            for (const unsigned int i : values.dof_indices())
-              local(i) += values.shape_value(i, q) * values.JxW(q);
-          cell->get_dof_indices(dof_indices);
-          nodal_constraints.distribute_local_to_global(local, dof_indices, lumped_mass);
-        }
-    lumped_mass.compress(VectorOperation::add);
     evaluators.clear();
 
     finest_cell = std::numeric_limits<double>::max();
@@ -96,32 +79,41 @@ namespace riprap {
       pattern.compress();
       smoothing_matrix.reinit(pattern);
     }
+    // The lumped mass (integrals of the shape functions) and M + eps^2 K in one pass.
     {
-      const QGauss<dim>  quadrature(2);
-      FEValues<dim>      values(mapping,
+      std::vector<types::global_dof_index> dof_indices(nodal_fe.n_dofs_per_cell());
+      dealii::Vector<double>               local(nodal_fe.n_dofs_per_cell());
+      const QGauss<dim>                    quadrature(2);
+      FEValues<dim>                        values(mapping,
                            nodal_fe,
                            quadrature,
                            update_values | update_gradients | update_JxW_values);
-      const double       eps2 = smoothing_length * smoothing_length;
-      FullMatrix<double> local_matrix(nodal_fe.n_dofs_per_cell(),
+      const double                         eps2 = smoothing_length * smoothing_length;
+      FullMatrix<double>                   local_matrix(nodal_fe.n_dofs_per_cell(),
                                       nodal_fe.n_dofs_per_cell());
       for (const auto &cell : nodal_dofs.active_cell_iterators())
         if (cell->is_locally_owned())
           {
             values.reinit(cell);
             local_matrix = 0;
+            local        = 0;
             for (const unsigned int q : values.quadrature_point_indices())
               for (const unsigned int i : values.dof_indices())
-                for (const unsigned int j : values.dof_indices())
-                  local_matrix(i, j) +=
-                    (values.shape_value(i, q) * values.shape_value(j, q) +
-                     eps2 * values.shape_grad(i, q) * values.shape_grad(j, q)) *
-                    values.JxW(q);
+                {
+                  local(i) += values.shape_value(i, q) * values.JxW(q);
+                  for (const unsigned int j : values.dof_indices())
+                    local_matrix(i, j) +=
+                      (values.shape_value(i, q) * values.shape_value(j, q) +
+                       eps2 * values.shape_grad(i, q) * values.shape_grad(j, q)) *
+                      values.JxW(q);
+                }
             cell->get_dof_indices(dof_indices);
             nodal_constraints.distribute_local_to_global(
               local_matrix, dof_indices, smoothing_matrix);
+            nodal_constraints.distribute_local_to_global(local, dof_indices, lumped_mass);
           }
       smoothing_matrix.compress(VectorOperation::add);
+      lumped_mass.compress(VectorOperation::add);
       TrilinosWrappers::PreconditionAMG::AdditionalData amg;
       amg.elliptic = true;
       smoothing_preconditioner.initialize(smoothing_matrix, amg);
@@ -376,6 +368,21 @@ namespace riprap {
     const Quadrature<dim>                                   &unit_points,
     PointValues                                             &values) const
   {
+    // Traces below 1e-6 of water in a cell of air (or of air in water) do not count.
+    const double       trace = 1e-6;
+    const unsigned int index = faces.index(cell_of(cell));
+    const auto         seen  = [trace](const double a) {
+      return std::clamp((a - trace) / (1 - 2 * trace), 0.0, 1.0);
+    };
+    values.water          = seen(alpha.local_element(index));
+    values.previous_water = seen(previous_alpha.local_element(index));
+    if (phase_parameters.surface_tension == 0)
+      {
+        values.curvature.clear();
+        values.gradient.clear();
+        return;
+      }
+
     FEValues<dim> *evaluator = nullptr;
     for (auto &[quadrature, cached] : evaluators)
       if (quadrature == unit_points)
@@ -390,21 +397,8 @@ namespace riprap {
       }
     evaluator->reinit(typename DoFHandler<dim>::active_cell_iterator(
       &triangulation, cell->level(), cell->index(), &nodal_dofs));
-    const unsigned int n = unit_points.size();
-    values.water.resize(n);
-    values.curvature.resize(n);
-    values.gradient.resize(n);
-    // Traces below 1e-6 of water in a cell of air (or of air in water) do not count.
-    const double       trace = 1e-6;
-    const unsigned int index = faces.index(cell_of(cell));
-    const auto         seen  = [trace](const double a) {
-      return std::clamp((a - trace) / (1 - 2 * trace), 0.0, 1.0);
-    };
-    values.previous_water.resize(n);
-    std::fill(values.water.begin(), values.water.end(), seen(alpha.local_element(index)));
-    std::fill(values.previous_water.begin(),
-              values.previous_water.end(),
-              seen(previous_alpha.local_element(index)));
+    values.curvature.resize(unit_points.size());
+    values.gradient.resize(unit_points.size());
     evaluator->get_function_values(curvature, values.curvature);
     evaluator->get_function_gradients(smoothed, values.gradient);
   }
@@ -476,64 +470,67 @@ namespace riprap {
       divide_by_mass(sums, smoothed);
     }
 
-    // kappa = -div n, tested: (kappa, w) = (n, grad w) - <n.nu, w>, lumped. At walls
-    // n.nu = cos(contact angle) where the interface meets them.
-    {
-      const QGauss<dim>     quadrature(2);
-      const QGauss<dim - 1> face_quadrature(2);
-      FEValues<dim>         values(mapping,
-                           nodal_fe,
-                           quadrature,
-                           update_values | update_gradients | update_JxW_values);
-      FEFaceValues<dim>     face_values(mapping,
-                                    nodal_fe,
-                                    face_quadrature,
-                                    update_values | update_gradients | update_JxW_values |
-                                      update_normal_vectors);
-      const double          wall_cosine =
-        std::cos(phase_parameters.contact_angle * numbers::PI / 180);
-      std::vector<Tensor<1, dim>> gradient(quadrature.size()),
-        face_gradient(face_quadrature.size());
-      NodalVector sums(nodal_owned, communicator);
-      for (const auto &cell : nodal_dofs.active_cell_iterators())
-        if (cell->is_locally_owned())
-          {
-            // Far from any interface a is flat to round-off: no normal there.
-            const double threshold = 1e-12 / cell->diameter();
-            const auto   normal    = [threshold](const Tensor<1, dim> &g) {
-              const double size = g.norm();
-              return size > threshold ? g / size : Tensor<1, dim>();
-            };
-            values.reinit(cell);
-            values.get_function_gradients(diffused, gradient);
-            local = 0;
-            for (const unsigned int q : values.quadrature_point_indices())
-              {
-                const Tensor<1, dim> n = normal(gradient[q]);
-                for (const unsigned int i : values.dof_indices())
-                  local(i) += n * values.shape_grad(i, q) * values.JxW(q);
-              }
-            for (const unsigned int f : cell->face_indices())
-              if (cell->at_boundary(f))
+    // kappa = -div n, tested: (kappa, w) = (n, grad w) - <n.nu, w>, lumped; only
+    // surface tension needs it. At walls n.nu = cos(contact angle): the term acts
+    // along the whole wall, but the force multiplies kappa by grad alpha_s, which is
+    // zero away from the surface.
+    if (phase_parameters.surface_tension > 0)
+      {
+        const QGauss<dim>     quadrature(2);
+        const QGauss<dim - 1> face_quadrature(2);
+        FEValues<dim>         values(mapping,
+                             nodal_fe,
+                             quadrature,
+                             update_values | update_gradients | update_JxW_values);
+        FEFaceValues<dim>     face_values(mapping,
+                                      nodal_fe,
+                                      face_quadrature,
+                                      update_values | update_gradients |
+                                        update_JxW_values | update_normal_vectors);
+        const double          wall_cosine =
+          std::cos(phase_parameters.contact_angle * numbers::PI / 180);
+        std::vector<Tensor<1, dim>> gradient(quadrature.size()),
+          face_gradient(face_quadrature.size());
+        NodalVector sums(nodal_owned, communicator);
+        for (const auto &cell : nodal_dofs.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              // Far from any interface a is flat to round-off: no normal there.
+              const double threshold = 1e-12 / cell->diameter();
+              const auto   normal    = [threshold](const Tensor<1, dim> &g) {
+                const double size = g.norm();
+                return size > threshold ? g / size : Tensor<1, dim>();
+              };
+              values.reinit(cell);
+              values.get_function_gradients(diffused, gradient);
+              local = 0;
+              for (const unsigned int q : values.quadrature_point_indices())
                 {
-                  face_values.reinit(cell, f);
-                  face_values.get_function_gradients(diffused, face_gradient);
-                  const bool wall = mesh.is_impermeable(cell->face(f)->boundary_id());
-                  for (const unsigned int q : face_values.quadrature_point_indices())
-                    {
-                      const Tensor<1, dim> n = normal(face_gradient[q]);
-                      const double         n_nu =
-                        wall ? wall_cosine * n.norm() : n * face_values.normal_vector(q);
-                      for (const unsigned int i : face_values.dof_indices())
-                        local(i) -=
-                          n_nu * face_values.shape_value(i, q) * face_values.JxW(q);
-                    }
+                  const Tensor<1, dim> n = normal(gradient[q]);
+                  for (const unsigned int i : values.dof_indices())
+                    local(i) += n * values.shape_grad(i, q) * values.JxW(q);
                 }
-            cell->get_dof_indices(dof_indices);
-            nodal_constraints.distribute_local_to_global(local, dof_indices, sums);
-          }
-      divide_by_mass(sums, curvature);
-    }
+              for (const unsigned int f : cell->face_indices())
+                if (cell->at_boundary(f))
+                  {
+                    face_values.reinit(cell, f);
+                    face_values.get_function_gradients(diffused, face_gradient);
+                    const bool wall = mesh.is_impermeable(cell->face(f)->boundary_id());
+                    for (const unsigned int q : face_values.quadrature_point_indices())
+                      {
+                        const Tensor<1, dim> n    = normal(face_gradient[q]);
+                        const double         n_nu = wall ? wall_cosine * n.norm()
+                                                         : n * face_values.normal_vector(q);
+                        for (const unsigned int i : face_values.dof_indices())
+                          local(i) -=
+                            n_nu * face_values.shape_value(i, q) * face_values.JxW(q);
+                      }
+                  }
+              cell->get_dof_indices(dof_indices);
+              nodal_constraints.distribute_local_to_global(local, dof_indices, sums);
+            }
+        divide_by_mass(sums, curvature);
+      }
 
     // phi from the profile of a (see the class documentation).
     {
@@ -633,7 +630,8 @@ namespace riprap {
   {
     data_out.add_data_vector(cell_dofs, alpha, "water_fraction");
     data_out.add_data_vector(nodal_dofs, level_set, "level_set");
-    data_out.add_data_vector(nodal_dofs, curvature, "curvature");
+    if (phase_parameters.surface_tension > 0)
+      data_out.add_data_vector(nodal_dofs, curvature, "curvature");
   }
 
   template <int dim>

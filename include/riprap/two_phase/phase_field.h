@@ -93,26 +93,27 @@ namespace riprap {
     double fraction(
       const typename dealii::Triangulation<dim>::active_cell_iterator &cell) const;
 
-    /// The phase at points inside a cell.
+    /// The phase in a cell as the momentum equation sees it.
     struct PointValues
     {
-      /// alpha_1 as the momentum equation sees it: the cell's mean, with traces of
-      /// less than 1e-6 of one phase in a cell of the other taken as pure.
-      std::vector<double>                 water;
-      std::vector<double>                 previous_water; ///< before the last step
+      /// alpha_1: the cell's mean, with traces of less than 1e-6 of one phase in a
+      /// cell of the other taken as pure; now and before the last step.
+      double water          = 0;
+      double previous_water = 0;
+      /// At the points, with surface tension only (empty without).
       std::vector<double>                 curvature;
       std::vector<dealii::Tensor<1, dim>> gradient; ///< grad alpha_s, the CSF delta
     };
 
     /**
-     * Values at the points @p unit_points of @p cell. The traces are cut because of
-     * what a still tank showed: with a surface on cell faces, the first trace of
-     * water that a round-off velocity carries across a face makes the cell of air
-     * above heavier, and at density ratio 833 the flow this drives carried more
-     * water across, growing by 2.4 % per step (from 1e-15 m/s to 5e-4 m/s in 1 s at
-     * dt = 1e-3, 1 to 2.4 % per step at other steps, rotational or standard, BDF1 or
-     * BDF2, with or without compression). Below the threshold that loop has no
-     * gain; the mass the momentum equation misses is below 1e-6 of a cell.
+     * The phase in @p cell, curvature and delta at its points @p unit_points. The
+     * traces are cut because of what a still tank showed during development: with a
+     * surface on cell faces, the first trace of water that a round-off velocity
+     * carries across a face makes the cell of air above heavier, and at density ratio
+     * 833 the flow this drives carried more water across, growing by 1 to 2.4 % per
+     * step whatever the time scheme, pressure form or compression. Below the
+     * threshold that loop has no gain; the mass the momentum equation misses is below
+     * 1e-6 of a cell.
      */
     void point_values(
       const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
@@ -150,7 +151,7 @@ namespace riprap {
     void finish_checkpoint();
     void finish_restart();
 
-    /// water_fraction (cells), level_set and curvature (nodal).
+    /// water_fraction (cells), level_set and, with surface tension, curvature (nodal).
     void add_output_fields(dealii::DataOut<dim, dim> &data_out) const;
 
     /// The initial volume and the inflow since the start, from a checkpoint.
