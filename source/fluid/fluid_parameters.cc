@@ -55,12 +55,54 @@ namespace riprap {
       "amg",
       Selection("amg|ilu"),
       "Preconditioner of GMRES for the momentum step: Trilinos ML AMG or ILU.");
+    prm.declare_entry(
+      "grad-div penalty",
+      "auto",
+      Anything(),
+      "Coefficient c of the grad-div term c rho h^2 (a0/dt) (div u, div v) of the momentum "
+      "step (h: the cell size), which keeps the velocity close to divergence-free where "
+      "a large pressure gradient is hard to represent; 'auto': 0.1 where the density "
+      "varies, 0 at uniform density.");
+    prm.declare_entry(
+      "entropy viscosity",
+      "auto",
+      Anything(),
+      "Largest artificial viscosity c_max: nu = min(c_max h |u|, c_E h^2 |R| / |u|_max^2) "
+      "per cell with R the residual of the kinetic energy equation (Guermond, Pasquetti "
+      "& Popov 2011), h the node spacing; it damps the grid-scale noise of under-resolved "
+      "convection and vanishes where the flow is resolved; 'auto': 0.02 where the density "
+      "varies, 0 (none) at uniform density.");
+    prm.declare_entry("entropy residual factor",
+                      "1",
+                      Double(0),
+                      "c_E of the entropy viscosity.");
     prm.declare_entry("momentum amg rebuild",
                       "10",
                       Integer(1),
                       "Rebuild the momentum AMG every this many steps (and after a mesh "
                       "change, or when its iterations have doubled); 1: every step.");
   }
+
+  namespace {
+    /// 'auto' (empty) or a number >= 0.
+    std::optional<double> automatic_or_number(const ParameterFile &file,
+                                              const std::string   &path)
+    {
+      const std::string text = file.handler().get(path.substr(path.find('/') + 1));
+      if (text == "auto")
+        return std::nullopt;
+      try
+        {
+          std::size_t  end   = 0;
+          const double value = std::stod(text, &end);
+          if (end == text.size() && value >= 0)
+            return value;
+        }
+      catch (const std::exception &)
+        {}
+      file.fail(path, "must be 'auto' or a number >= 0, not '" + text + "'");
+    }
+  } // namespace
 
   void FluidParameters::parse_parameters(const ParameterFile &file,
                                          const unsigned int   dim)
@@ -93,5 +135,8 @@ namespace riprap {
     max_linear_iterations = prm.get_integer("max linear iterations");
     momentum_amg          = prm.get("momentum preconditioner") == "amg";
     momentum_amg_rebuild  = prm.get_integer("momentum amg rebuild");
+    grad_div              = automatic_or_number(file, "fluid/grad-div penalty");
+    entropy_viscosity     = automatic_or_number(file, "fluid/entropy viscosity");
+    entropy_residual      = prm.get_double("entropy residual factor");
   }
 } // namespace riprap

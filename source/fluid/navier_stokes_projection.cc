@@ -122,6 +122,10 @@ namespace riprap {
     std::shared_ptr<const FluidCoefficients<dim>> new_coefficients)
   {
     coefficients = std::move(new_coefficients);
+    // Where the density varies the momentum step needs both (doc/method.md).
+    const bool varying = !coefficients->uniform_density();
+    grad_div_coefficient = parameters.grad_div.value_or(varying ? 0.1 : 0.0);
+    entropy_viscosity_limit = parameters.entropy_viscosity.value_or(varying ? 0.02 : 0.0);
   }
 
   template <int dim>
@@ -221,7 +225,7 @@ namespace riprap {
     {
       Assert(coefficients, ExcMessage("set_coefficients() must come first"));
       // Components couple only through the transpose part of a varying viscosity.
-      const bool                   coupled = !coefficients->uniform_viscosity();
+      const bool coupled = !coefficients->uniform_viscosity() || grad_div_coefficient > 0;
       Table<2, DoFTools::Coupling> coupling(dim, dim);
       for (unsigned int c = 0; c < dim; ++c)
         for (unsigned int d = 0; d < dim; ++d)
@@ -244,6 +248,8 @@ namespace riprap {
       matrix.reinit(pattern);
     };
     make_pressure_matrix(increment_constraints, pressure_laplace);
+    if (!coefficients->uniform_density())
+      make_pressure_matrix(increment_constraints, density_laplace);
     make_pressure_matrix(pressure_constraints, pressure_mass);
 
     for (Vector *owned : {&velocity_new,
@@ -328,6 +334,49 @@ namespace riprap {
     amg.aggregation_threshold = 0.02;
     laplace_preconditioner.initialize(pressure_laplace, amg);
     mass_preconditioner.initialize(pressure_mass);
+  }
+
+  template <int dim>
+  void NavierStokesProjection<dim>::assemble_density_laplace(const double time)
+  {
+    const QGauss<dim>                    quadrature(pressure_fe->degree + 1);
+    FEValues<dim>                        fe_values(mapping,
+                            *pressure_fe,
+                            quadrature,
+                            update_gradients | update_JxW_values | update_quadrature_points);
+    const unsigned int                   n_dofs = pressure_fe->n_dofs_per_cell();
+    FullMatrix<double>                   laplace(n_dofs, n_dofs);
+    std::vector<types::global_dof_index> dof_indices(n_dofs);
+    typename FluidCoefficients<dim>::Values values;
+    const double reference = coefficients->reference_density();
+
+    density_laplace = 0;
+    for (const auto &cell : pressure_dofs.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          coefficients->evaluate(cell, quadrature, fe_values.get_quadrature_points(), time, values);
+          laplace = 0;
+          for (const unsigned int q : fe_values.quadrature_point_indices())
+            {
+              const double weight = reference / values.density[q] * fe_values.JxW(q);
+            for (unsigned int i = 0; i < n_dofs; ++i)
+                for (unsigned int j = 0; j < n_dofs; ++j)
+                    laplace(i, j) += weight * (fe_values.shape_grad(i, q) *
+                                     fe_values.shape_grad(j, q));
+            }
+          cell->get_dof_indices(dof_indices);
+          increment_constraints.distribute_local_to_global(
+            laplace, dof_indices, density_laplace);
+        }
+    density_laplace.compress(VectorOperation::add);
+
+    TrilinosWrappers::PreconditionAMG::AdditionalData amg;
+    amg.elliptic              = true;
+    amg.higher_order_elements = pressure_fe->degree > 1;
+    amg.smoother_sweeps       = 2;
+    amg.aggregation_threshold = 0.02;
+    density_laplace_preconditioner.initialize(density_laplace, amg);
   }
 
   template <int dim>
@@ -418,11 +467,17 @@ namespace riprap {
     {
       TimerOutput::Scope scope(timer, "fluid: pressure");
       assemble_divergence(-a0 * coefficients->reference_density() / dt);
+      const bool variable_density = !coefficients->uniform_density();
+      if (variable_density)
+        assemble_density_laplace(new_time);
       SolverControl control(parameters.max_linear_iterations,
                             parameters.linear_tolerance * divergence_rhs.l2_norm());
       if (divergence_rhs.l2_norm() > 0)
         {
           SolverCG<Vector> cg(control);
+          if (variable_density)
+            cg.solve(density_laplace, increment, divergence_rhs, density_laplace_preconditioner);
+          else
           cg.solve(pressure_laplace, increment, divergence_rhs, laplace_preconditioner);
           check_convergence(control, "the pressure Poisson solve");
           statistics.pressure_iterations = control.last_step();
@@ -513,11 +568,41 @@ namespace riprap {
       face_points.push_back(QProjector<dim>::project_to_face(
         ReferenceCells::get_hypercube<dim>(), face_quadrature, f));
 
-    // With a varying viscosity the transpose part of the stress couples the components.
-    const bool         full_stress      = !coefficients->uniform_viscosity();
-    const bool         variable_density = !coefficients->uniform_density();
-    FullMatrix<double> stress_coupling(full_stress ? n_dofs : 0,
-                                       full_stress ? n_dofs : 0);
+    const bool         full_stress        = !coefficients->uniform_viscosity();
+    const bool         coupled_components = full_stress || grad_div_coefficient > 0;
+    const bool         variable_density   = !coefficients->uniform_density();
+    FullMatrix<double> component_coupling(coupled_components ? n_dofs : 0,
+                                          coupled_components ? n_dofs : 0);
+
+    // Entropy viscosity (Guermond, Pasquetti & Popov 2011) from the residual of the
+    // kinetic energy equation dE/dt + u.grad E, E = |u|^2/2, over the last step: large
+    // where the flow is under-resolved, of the order of the truncation error elsewhere.
+    std::vector<Tensor<1, dim>> now(n_q), before(n_q);
+    std::vector<Tensor<2, dim>> now_gradient(n_q);
+    const double                energy_scale = current_diagnostics.max_speed *
+                               current_diagnostics.max_speed;
+    const auto entropy_viscosity = [&](const double node_spacing) {
+      double speed = 0, residual = 0;
+      for (unsigned int q = 0; q < n_q; ++q)
+        speed = std::max(speed, advecting[q].norm());
+      const double limit = entropy_viscosity_limit * node_spacing * speed;
+      if (previous_dt == 0 || energy_scale == 0)
+        return 0.0;
+      fe_values[velocities].get_function_values(velocity_old_ghosted, now);
+      fe_values[velocities].get_function_gradients(velocity_old_ghosted, now_gradient);
+      fe_values[velocities].get_function_values(velocity_older_ghosted, before);
+      for (unsigned int q = 0; q < n_q; ++q)
+        {
+          const Tensor<1, dim> energy_gradient = transpose(now_gradient[q]) * now[q];
+          residual = std::max(
+            residual,
+            std::abs(0.5 * (now[q].norm_square() - before[q].norm_square()) / previous_dt +
+                     now[q] * energy_gradient));
+        }
+      return std::min(limit,
+                      parameters.entropy_residual * node_spacing * node_spacing * residual /
+                        energy_scale);
+    };
 
     momentum_matrix = 0;
     momentum_rhs    = 0;
@@ -536,10 +621,13 @@ namespace riprap {
           coefficients->evaluate(
             cell, quadrature, fe_values.get_quadrature_points(), time, values);
 
+          const double h = cell->minimum_vertex_distance();
+          const double artificial_viscosity =
+            entropy_viscosity_limit > 0 ? entropy_viscosity(h / velocity_fe.degree) : 0;
           scalar_matrix = 0;
           local_rhs     = 0;
-          if (full_stress)
-            stress_coupling = 0;
+          if (coupled_components)
+            component_coupling = 0;
           for (unsigned int q = 0; q < n_q; ++q)
             {
               for (unsigned int b = 0; b < n_base; ++b)
@@ -549,7 +637,7 @@ namespace riprap {
                 }
               const double         rho        = values.density[q];
               const double         JxW        = fe_values.JxW(q);
-              const double         mu_JxW     = values.viscosity[q] * JxW;
+              const double         mu_JxW     = (values.viscosity[q] + rho * artificial_viscosity) * JxW;
               const Tensor<1, dim> convection = rho * advecting[q] * JxW;
               // A varying density takes the form of Guermond & Quartapelle (2000): the
               // mass (rho^n + rho^(n+1)) / 2 on u^(n+1) against rho^n on u^n, and the
@@ -569,13 +657,21 @@ namespace riprap {
                                          forward * phi[i] * (convection * grad_phi[j]) -
                                          backward * phi[j] * (convection * grad_phi[i]) +
                                          mu_JxW * (grad_phi[i] * grad_phi[j]);
-              if (full_stress)
-                for (unsigned int i = 0; i < n_base; ++i)
-                  for (unsigned int j = 0; j < n_base; ++j)
-                    for (unsigned int c = 0; c < dim; ++c)
-                      for (unsigned int d = 0; d < dim; ++d)
-                        stress_coupling(dofs_of[i][c], dofs_of[j][d]) +=
-                          mu_JxW * grad_phi[j][c] * grad_phi[i][d];
+              // The transpose part of mu (grad u + grad u^T) and the grad-div penalty
+              // c rho h^2 (a0/dt) (div u, div v) couple the components.
+              if (coupled_components)
+                {
+                  const double transpose = full_stress ? values.viscosity[q] * JxW : 0;
+                  const double penalty =
+                    grad_div_coefficient * mass * mass_coefficient * h * h * JxW;
+                  for (unsigned int i = 0; i < n_base; ++i)
+                    for (unsigned int j = 0; j < n_base; ++j)
+                      for (unsigned int c = 0; c < dim; ++c)
+                        for (unsigned int d = 0; d < dim; ++d)
+                          component_coupling(dofs_of[i][c], dofs_of[j][d]) +=
+                            transpose * grad_phi[j][c] * grad_phi[i][d] +
+                            penalty * grad_phi[i][c] * grad_phi[j][d];
+                }
 
               const double history_density =
                 variable_density ? values.previous_density[q] : rho;
@@ -637,8 +733,8 @@ namespace riprap {
             for (unsigned int j = 0; j < n_base; ++j)
               for (unsigned int c = 0; c < dim; ++c)
                 local_matrix(dofs_of[i][c], dofs_of[j][c]) = scalar_matrix(i, j);
-          if (full_stress)
-            local_matrix.add(1.0, stress_coupling);
+          if (coupled_components)
+            local_matrix.add(1.0, component_coupling);
           cell->get_dof_indices(dof_indices);
           velocity_constraints.distribute_local_to_global(
             local_matrix, local_rhs, dof_indices, momentum_matrix, momentum_rhs);

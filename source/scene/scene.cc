@@ -272,7 +272,8 @@ namespace riprap {
                                  "volume_balance",
                                  "min_fraction",
                                  "max_fraction",
-                                 "phase_courant"})
+                                 "phase_courant",
+                                 "surface_front"})
         csv_columns.emplace_back(column);
     for (const auto id : force_boundaries)
       for (unsigned int d = 0; d < dim; ++d)
@@ -499,7 +500,8 @@ namespace riprap {
                     phase_diagnostics.volume_balance,
                     phase_diagnostics.min_fraction,
                     phase_diagnostics.max_fraction,
-                    phase_diagnostics.courant});
+                    phase_diagnostics.courant,
+                    phase_diagnostics.surface_front});
       }
     for (const auto id : force_boundaries)
       {

@@ -559,6 +559,29 @@ namespace riprap {
         lowest  = std::min(lowest, a);
         highest = std::max(highest, a);
       }
+    // The surface's farthest reach along x: level-set zeros on the cells' edges.
+    double                 front = -std::numeric_limits<double>::max();
+    dealii::Vector<double> phi(nodal_fe.n_dofs_per_cell());
+    for (const auto &cell : nodal_dofs.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          cell->get_dof_values(level_set, phi);
+          for (const unsigned int line : cell->line_indices())
+            {
+              const unsigned int a = GeometryInfo<dim>::line_to_cell_vertices(line, 0);
+              const unsigned int b = GeometryInfo<dim>::line_to_cell_vertices(line, 1);
+              if ((phi[a] <= 0) != (phi[b] <= 0))
+                {
+                  const double t = phi[a] / (phi[a] - phi[b]);
+                  front          = std::max(front,
+                                   (1 - t) * cell->vertex(a)[0] + t * cell->vertex(b)[0]);
+                }
+            }
+        }
+    front                             = Utilities::MPI::max(front, communicator);
+    current_diagnostics.surface_front = front > -std::numeric_limits<double>::max() ?
+                                          front :
+                                          std::numeric_limits<double>::quiet_NaN();
     current_diagnostics.water_volume = Utilities::MPI::sum(volume, communicator);
     current_diagnostics.min_fraction = Utilities::MPI::min(lowest, communicator);
     current_diagnostics.max_fraction = Utilities::MPI::max(highest, communicator);

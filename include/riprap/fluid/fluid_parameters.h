@@ -2,6 +2,7 @@
 
 #include <riprap/core/parameter_file.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,5 +25,9 @@ namespace riprap {
     unsigned int        max_linear_iterations = 1000;
     bool                momentum_amg          = true;
     unsigned int        momentum_amg_rebuild  = 10;
+    /// Stabilisation of the momentum step; empty: chosen by the scene (see .cc).
+    std::optional<double> grad_div;
+    std::optional<double> entropy_viscosity;
+    double                entropy_residual = 1;
   };
 } // namespace riprap

@@ -127,6 +127,7 @@ namespace riprap {
   private:
     void          make_velocity_constraints(double time);
     void          assemble_pressure_operators();
+    void          assemble_density_laplace(double time);
     void          assemble_momentum(double time, double mass_coefficient);
     void          build_momentum_amg(double mass_coefficient);
     const Vector &boundary_marker(dealii::types::boundary_id id) const;
@@ -170,8 +171,13 @@ namespace riprap {
     dealii::TrilinosWrappers::SparseMatrix                     pressure_laplace;
     dealii::TrilinosWrappers::SparseMatrix                     pressure_mass;
     dealii::TrilinosWrappers::PreconditionAMG                  laplace_preconditioner;
+    // Where the density varies: -div(rho_ref / rho grad phi), rebuilt every step.
+    dealii::TrilinosWrappers::SparseMatrix    density_laplace;
+    dealii::TrilinosWrappers::PreconditionAMG density_laplace_preconditioner;
     std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> momentum_amg;
     mutable std::map<dealii::types::boundary_id, Vector>       boundary_markers;
+    double grad_div_coefficient    = 0; ///< c of c rho h^2 (a0/dt) (div u, div v)
+    double entropy_viscosity_limit = 0; ///< c_max of the entropy viscosity
     unsigned int                                               steps_since_amg_build = 0;
     unsigned int                                 iterations_after_amg_build          = 0;
     unsigned int                                 last_momentum_iterations            = 0;
