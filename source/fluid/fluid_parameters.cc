@@ -59,7 +59,8 @@ namespace riprap {
       "grad-div penalty",
       "auto",
       Anything(),
-      "Coefficient c of the grad-div term c rho h^2 (a0/dt) (div u, div v) of the momentum "
+      "Coefficient c of the grad-div term c rho h^2 (a0/dt) (div u, div v) of the "
+      "momentum "
       "step (h: the cell size), which keeps the velocity close to divergence-free where "
       "a large pressure gradient is hard to represent; 'auto': 0.1 where the density "
       "varies, 0 at uniform density.");
@@ -67,15 +68,16 @@ namespace riprap {
       "entropy viscosity",
       "auto",
       Anything(),
-      "Largest artificial viscosity c_max: nu = min(c_max h |u|, c_E h^2 |R| / |u|_max^2) "
+      "Largest artificial viscosity c_max: nu = min(c_max h |u|, c_E h^2 |R| / "
+      "|u|_max^2) "
       "per cell with R the residual of the kinetic energy equation (Guermond, Pasquetti "
-      "& Popov 2011), h the node spacing; it damps the grid-scale noise of under-resolved "
-      "convection and vanishes where the flow is resolved; 'auto': 0.02 where the density "
+      "& Popov 2011), h the node spacing; it damps the grid-scale noise of "
+      "under-resolved "
+      "convection and vanishes where the flow is resolved; 'auto': 0.02 where the "
+      "density "
       "varies, 0 (none) at uniform density.");
-    prm.declare_entry("entropy residual factor",
-                      "1",
-                      Double(0),
-                      "c_E of the entropy viscosity.");
+    prm.declare_entry(
+      "entropy residual factor", "1", Double(0), "c_E of the entropy viscosity.");
     prm.declare_entry("momentum amg rebuild",
                       "10",
                       Integer(1),

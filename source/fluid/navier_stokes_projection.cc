@@ -123,8 +123,8 @@ namespace riprap {
   {
     coefficients = std::move(new_coefficients);
     // Where the density varies the momentum step needs both (doc/method.md).
-    const bool varying = !coefficients->uniform_density();
-    grad_div_coefficient = parameters.grad_div.value_or(varying ? 0.1 : 0.0);
+    const bool varying      = !coefficients->uniform_density();
+    grad_div_coefficient    = parameters.grad_div.value_or(varying ? 0.1 : 0.0);
     entropy_viscosity_limit = parameters.entropy_viscosity.value_or(varying ? 0.02 : 0.0);
   }
 
@@ -339,31 +339,33 @@ namespace riprap {
   template <int dim>
   void NavierStokesProjection<dim>::assemble_density_laplace(const double time)
   {
-    const QGauss<dim>                    quadrature(pressure_fe->degree + 1);
-    FEValues<dim>                        fe_values(mapping,
+    const QGauss<dim>                       quadrature(pressure_fe->degree + 1);
+    FEValues<dim>                           fe_values(mapping,
                             *pressure_fe,
                             quadrature,
-                            update_gradients | update_JxW_values | update_quadrature_points);
-    const unsigned int                   n_dofs = pressure_fe->n_dofs_per_cell();
-    FullMatrix<double>                   laplace(n_dofs, n_dofs);
-    std::vector<types::global_dof_index> dof_indices(n_dofs);
+                            update_gradients | update_JxW_values |
+                              update_quadrature_points);
+    const unsigned int                      n_dofs = pressure_fe->n_dofs_per_cell();
+    FullMatrix<double>                      laplace(n_dofs, n_dofs);
+    std::vector<types::global_dof_index>    dof_indices(n_dofs);
     typename FluidCoefficients<dim>::Values values;
-    const double reference = coefficients->reference_density();
+    const double                            reference = coefficients->reference_density();
 
     density_laplace = 0;
     for (const auto &cell : pressure_dofs.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           fe_values.reinit(cell);
-          coefficients->evaluate(cell, quadrature, fe_values.get_quadrature_points(), time, values);
+          coefficients->evaluate(
+            cell, quadrature, fe_values.get_quadrature_points(), time, values);
           laplace = 0;
           for (const unsigned int q : fe_values.quadrature_point_indices())
             {
               const double weight = reference / values.density[q] * fe_values.JxW(q);
-            for (unsigned int i = 0; i < n_dofs; ++i)
+              for (unsigned int i = 0; i < n_dofs; ++i)
                 for (unsigned int j = 0; j < n_dofs; ++j)
-                    laplace(i, j) += weight * (fe_values.shape_grad(i, q) *
-                                     fe_values.shape_grad(j, q));
+                  laplace(i, j) +=
+                    weight * (fe_values.shape_grad(i, q) * fe_values.shape_grad(j, q));
             }
           cell->get_dof_indices(dof_indices);
           increment_constraints.distribute_local_to_global(
@@ -476,9 +478,10 @@ namespace riprap {
         {
           SolverCG<Vector> cg(control);
           if (variable_density)
-            cg.solve(density_laplace, increment, divergence_rhs, density_laplace_preconditioner);
+            cg.solve(
+              density_laplace, increment, divergence_rhs, density_laplace_preconditioner);
           else
-          cg.solve(pressure_laplace, increment, divergence_rhs, laplace_preconditioner);
+            cg.solve(pressure_laplace, increment, divergence_rhs, laplace_preconditioner);
           check_convergence(control, "the pressure Poisson solve");
           statistics.pressure_iterations = control.last_step();
         }
@@ -579,8 +582,8 @@ namespace riprap {
     // where the flow is under-resolved, of the order of the truncation error elsewhere.
     std::vector<Tensor<1, dim>> now(n_q), before(n_q);
     std::vector<Tensor<2, dim>> now_gradient(n_q);
-    const double                energy_scale = current_diagnostics.max_speed *
-                               current_diagnostics.max_speed;
+    const double                energy_scale =
+      current_diagnostics.max_speed * current_diagnostics.max_speed;
     const auto entropy_viscosity = [&](const double node_spacing) {
       double speed = 0, residual = 0;
       for (unsigned int q = 0; q < n_q; ++q)
@@ -594,14 +597,15 @@ namespace riprap {
       for (unsigned int q = 0; q < n_q; ++q)
         {
           const Tensor<1, dim> energy_gradient = transpose(now_gradient[q]) * now[q];
-          residual = std::max(
-            residual,
-            std::abs(0.5 * (now[q].norm_square() - before[q].norm_square()) / previous_dt +
-                     now[q] * energy_gradient));
+          residual =
+            std::max(residual,
+                     std::abs(0.5 * (now[q].norm_square() - before[q].norm_square()) /
+                                previous_dt +
+                              now[q] * energy_gradient));
         }
       return std::min(limit,
-                      parameters.entropy_residual * node_spacing * node_spacing * residual /
-                        energy_scale);
+                      parameters.entropy_residual * node_spacing * node_spacing *
+                        residual / energy_scale);
     };
 
     momentum_matrix = 0;
@@ -635,9 +639,10 @@ namespace riprap {
                   phi[b]      = fe_values.shape_value(dofs_of[b][0], q);
                   grad_phi[b] = fe_values.shape_grad(dofs_of[b][0], q);
                 }
-              const double         rho        = values.density[q];
-              const double         JxW        = fe_values.JxW(q);
-              const double         mu_JxW     = (values.viscosity[q] + rho * artificial_viscosity) * JxW;
+              const double rho = values.density[q];
+              const double JxW = fe_values.JxW(q);
+              const double mu_JxW =
+                (values.viscosity[q] + rho * artificial_viscosity) * JxW;
               const Tensor<1, dim> convection = rho * advecting[q] * JxW;
               // A varying density takes the form of Guermond & Quartapelle (2000): the
               // mass (rho^n + rho^(n+1)) / 2 on u^(n+1) against rho^n on u^n, and the

@@ -579,13 +579,13 @@ namespace riprap {
             }
         }
     front                             = Utilities::MPI::max(front, communicator);
-    current_diagnostics.surface_front = front > -std::numeric_limits<double>::max() ?
-                                          front :
-                                          std::numeric_limits<double>::quiet_NaN();
-    current_diagnostics.water_volume = Utilities::MPI::sum(volume, communicator);
-    current_diagnostics.min_fraction = Utilities::MPI::min(lowest, communicator);
-    current_diagnostics.max_fraction = Utilities::MPI::max(highest, communicator);
-    const auto &d                    = current_diagnostics;
+    current_diagnostics.surface_front = front > -std::numeric_limits<double>::max()
+                                          ? front
+                                          : std::numeric_limits<double>::quiet_NaN();
+    current_diagnostics.water_volume  = Utilities::MPI::sum(volume, communicator);
+    current_diagnostics.min_fraction  = Utilities::MPI::min(lowest, communicator);
+    current_diagnostics.max_fraction  = Utilities::MPI::max(highest, communicator);
+    const auto &d                     = current_diagnostics;
     current_diagnostics.volume_balance =
       d.initial_volume > 0
         ? (d.water_volume - d.initial_volume - d.water_inflow) / d.initial_volume

@@ -167,21 +167,21 @@ namespace riprap {
     bool   pressure_has_dirichlet = false;
     double domain_volume          = 0;
 
-    dealii::TrilinosWrappers::SparseMatrix                     momentum_matrix;
-    dealii::TrilinosWrappers::SparseMatrix                     pressure_laplace;
-    dealii::TrilinosWrappers::SparseMatrix                     pressure_mass;
-    dealii::TrilinosWrappers::PreconditionAMG                  laplace_preconditioner;
+    dealii::TrilinosWrappers::SparseMatrix    momentum_matrix;
+    dealii::TrilinosWrappers::SparseMatrix    pressure_laplace;
+    dealii::TrilinosWrappers::SparseMatrix    pressure_mass;
+    dealii::TrilinosWrappers::PreconditionAMG laplace_preconditioner;
     // Where the density varies: -div(rho_ref / rho grad phi), rebuilt every step.
     dealii::TrilinosWrappers::SparseMatrix    density_laplace;
     dealii::TrilinosWrappers::PreconditionAMG density_laplace_preconditioner;
     std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> momentum_amg;
     mutable std::map<dealii::types::boundary_id, Vector>       boundary_markers;
-    double grad_div_coefficient    = 0; ///< c of c rho h^2 (a0/dt) (div u, div v)
-    double entropy_viscosity_limit = 0; ///< c_max of the entropy viscosity
-    unsigned int                                               steps_since_amg_build = 0;
-    unsigned int                                 iterations_after_amg_build          = 0;
-    unsigned int                                 last_momentum_iterations            = 0;
-    double                                       amg_mass_coefficient                = 0;
+    double       grad_div_coefficient    = 0; ///< c of c rho h^2 (a0/dt) (div u, div v)
+    double       entropy_viscosity_limit = 0; ///< c_max of the entropy viscosity
+    unsigned int steps_since_amg_build   = 0;
+    unsigned int iterations_after_amg_build = 0;
+    unsigned int last_momentum_iterations   = 0;
+    double       amg_mass_coefficient       = 0;
     dealii::TrilinosWrappers::PreconditionJacobi mass_preconditioner;
 
     // Time levels (owned) and their ghosted copies for assembly and output.

@@ -137,8 +137,8 @@ namespace riprap {
       double initial_volume = 0; ///< of the initial water
       /// (water_volume - initial_volume - water_inflow) / initial_volume: 0 up to
       /// round-off, the conservation of the transport and of the mesh changes.
-      double       volume_balance        = 0;
-      double       courant               = 0; ///< of the last step
+      double volume_balance = 0;
+      double courant        = 0; ///< of the last step
       /// Largest x of the surface alpha_1 = 1/2 (level set zero); NaN without one.
       double       surface_front         = 0;
       unsigned int correction_iterations = 0;
