@@ -224,7 +224,8 @@ namespace riprap {
     const unsigned int rank = Utilities::MPI::this_mpi_process(communicator);
     {
       Assert(coefficients, ExcMessage("set_coefficients() must come first"));
-      // Components couple only through the transpose part of a varying viscosity.
+      // Components couple through the transpose part of a varying viscosity and
+      // through the grad-div penalty.
       const bool coupled = !coefficients->uniform_viscosity() || grad_div_coefficient > 0;
       Table<2, DoFTools::Coupling> coupling(dim, dim);
       for (unsigned int c = 0; c < dim; ++c)
@@ -327,12 +328,7 @@ namespace riprap {
     pressure_mass.compress(VectorOperation::add);
     unit_integrals.compress(VectorOperation::add);
 
-    TrilinosWrappers::PreconditionAMG::AdditionalData amg;
-    amg.elliptic              = true;
-    amg.higher_order_elements = pressure_fe->degree > 1;
-    amg.smoother_sweeps       = 2;
-    amg.aggregation_threshold = 0.02;
-    laplace_preconditioner.initialize(pressure_laplace, amg);
+    laplace_preconditioner.initialize(pressure_laplace, poisson_amg_data());
     mass_preconditioner.initialize(pressure_mass);
   }
 
@@ -373,12 +369,19 @@ namespace riprap {
         }
     density_laplace.compress(VectorOperation::add);
 
+    density_laplace_preconditioner.initialize(density_laplace, poisson_amg_data());
+  }
+
+  template <int dim>
+  TrilinosWrappers::PreconditionAMG::AdditionalData
+  NavierStokesProjection<dim>::poisson_amg_data() const
+  {
     TrilinosWrappers::PreconditionAMG::AdditionalData amg;
     amg.elliptic              = true;
     amg.higher_order_elements = pressure_fe->degree > 1;
     amg.smoother_sweeps       = 2;
     amg.aggregation_threshold = 0.02;
-    density_laplace_preconditioner.initialize(density_laplace, amg);
+    return amg;
   }
 
   template <int dim>

@@ -416,8 +416,14 @@ namespace riprap {
           const double finest =
             cell->minimum_vertex_distance() /
             std::pow(2.0, std::max(0, static_cast<int>(level) - cell->level()));
-          const bool cut = *std::min_element(phi.begin(), phi.end()) <= 0 &&
-                           *std::max_element(phi.begin(), phi.end()) >= 0;
+          // A cell that holds both phases is in the band even where the smoothed field
+          // has no zero: on a coarse first mesh the smoothing length (two of its cells)
+          // can exceed a drop's radius, and a 3D drop two coarse cells across left no
+          // level-set zero at all, so the mesh was never refined.
+          const double water = fraction(cell);
+          const bool   cut   = (*std::min_element(phi.begin(), phi.end()) <= 0 &&
+                            *std::max_element(phi.begin(), phi.end()) >= 0) ||
+                           (water > 1e-6 && water < 1 - 1e-6);
           double nearest = std::numeric_limits<double>::max();
           for (const double value : phi)
             nearest = std::min(nearest, std::abs(value));

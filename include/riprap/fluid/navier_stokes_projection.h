@@ -125,9 +125,10 @@ namespace riprap {
     const Vector                   &velocity() const;
 
   private:
-    void          make_velocity_constraints(double time);
-    void          assemble_pressure_operators();
-    void          assemble_density_laplace(double time);
+    void make_velocity_constraints(double time);
+    void assemble_pressure_operators();
+    void assemble_density_laplace(double time);
+    dealii::TrilinosWrappers::PreconditionAMG::AdditionalData poisson_amg_data() const;
     void          assemble_momentum(double time, double mass_coefficient);
     void          build_momentum_amg(double mass_coefficient);
     const Vector &boundary_marker(dealii::types::boundary_id id) const;
