@@ -69,6 +69,43 @@ end
 )";
   }
 
+  /// Whether two CSV time series have the same rows, each number to @p tolerance
+  /// relative (absolute below 1); the wall time and the iteration counts, which
+  /// depend on the machine and the partition, are left out. Differences are logged.
+  inline bool same_csv_rows(Harness           &harness,
+                            const std::string &first_file,
+                            const std::string &second_file,
+                            const double       tolerance)
+  {
+    const auto read = [](const std::string &file_name) {
+      std::ifstream                         in(file_name);
+      std::vector<std::vector<std::string>> rows;
+      std::string                           line;
+      while (std::getline(in, line))
+        rows.push_back(riprap::split_list(line, ','));
+      return rows;
+    };
+    const auto first = read(first_file), second = read(second_file);
+    harness.log("CSV rows: " + std::to_string(first.size()) + " and " +
+                std::to_string(second.size()));
+    bool        agree  = first.size() == second.size() && first.size() > 1;
+    const auto &header = first.front();
+    for (unsigned int r = 1; agree && r < first.size(); ++r)
+      for (unsigned int c = 0; c < header.size(); ++c)
+        if (header[c] != "wall_per_step" &&
+            header[c].find("iterations") == std::string::npos)
+          {
+            const double x = std::stod(first[r][c]), y = std::stod(second[r][c]);
+            if (std::abs(x - y) > tolerance * std::max(1.0, std::abs(x)))
+              {
+                harness.log("row " + std::to_string(r) + " column " + header[c] + ": " +
+                            first[r][c] + " vs " + second[r][c]);
+                agree = false;
+              }
+          }
+    return agree;
+  }
+
   template <int dim>
   struct SceneRun
   {

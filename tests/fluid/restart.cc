@@ -5,8 +5,6 @@
 
 #include <deal.II/numerics/vector_tools_integrate_difference.h>
 
-#include <fstream>
-
 using namespace dealii;
 
 namespace {
@@ -39,15 +37,6 @@ end
 )";
   }
 
-  std::vector<std::vector<std::string>> csv_rows(const std::string &file_name)
-  {
-    std::ifstream                         in(file_name);
-    std::vector<std::vector<std::string>> rows;
-    std::string                           line;
-    while (std::getline(in, line))
-      rows.push_back(riprap::split_list(line, ','));
-    return rows;
-  }
 } // namespace
 
 int main(int argc, char **argv)
@@ -89,26 +78,9 @@ int main(int argc, char **argv)
   harness.check("final pressures agree to 1e-7 relative",
                 largest_difference < 1e-7 * largest_value);
 
-  const auto full_rows    = csv_rows("results_full/time_series.csv");
-  const auto resumed_rows = csv_rows("results_restart/time_series.csv");
-  bool       rows_agree = full_rows.size() == resumed_rows.size() && full_rows.size() > 1;
-  const auto &header    = full_rows.front();
-  for (unsigned int r = 1; rows_agree && r < full_rows.size(); ++r)
-    for (unsigned int c = 0; c < header.size(); ++c)
-      // Iteration counts depend on the partition, which a restart may change.
-      if (header[c] != "wall_per_step" &&
-          header[c].find("iterations") == std::string::npos)
-        {
-          const double x = std::stod(full_rows[r][c]), y = std::stod(resumed_rows[r][c]);
-          if (std::abs(x - y) > 1e-7 * std::max(1.0, std::abs(x)))
-            {
-              harness.log("row " + std::to_string(r) + " column " + header[c] + ": " +
-                          full_rows[r][c] + " vs " + resumed_rows[r][c]);
-              rows_agree = false;
-            }
-        }
-  harness.log("CSV rows: " + std::to_string(full_rows.size()) + " and " +
-              std::to_string(resumed_rows.size()));
-  harness.check("the CSV rows of both runs agree", rows_agree);
+  harness.check(
+    "the CSV rows of both runs agree",
+    riprap_tests::same_csv_rows(
+      harness, "results_full/time_series.csv", "results_restart/time_series.csv", 1e-7));
   return 0;
 }
