@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -69,6 +70,39 @@ end
 )";
   }
 
+  /// The 2D dam-break tank of the two-phase tests on @p repetitions ("nx, ny") coarse
+  /// cells: 0.2 x 0.125 m, walls and an open top, gravity, the water column a x 2a
+  /// (a = 5 cm) against the left wall.
+  inline std::string dam_break_tank(const std::string &repetitions)
+  {
+    return R"(
+subsection mesh
+  set box = 0, 0 : 0.2, 0.125
+  set repetitions = )" +
+           repetitions + R"(
+  subsection boundary 0
+    set condition = wall
+  end
+  subsection boundary 1
+    set condition = wall
+  end
+  subsection boundary 2
+    set condition = wall
+  end
+  subsection boundary 3
+    set condition = open
+  end
+end
+subsection fluid
+  set gravity = 0, -9.81
+  set linear tolerance = 1e-12
+end
+subsection phases
+  set initial water = box 0, 0 : 0.05, 0.1
+end
+)";
+  }
+
   /// Whether two CSV time series have the same rows, each number to @p tolerance
   /// relative (absolute below 1); the wall time and the iteration counts, which
   /// depend on the machine and the partition, are left out. Differences are logged.
@@ -119,5 +153,34 @@ end
     riprap::ParameterFile file;
     riprap::Scene<dim>    scene;
     int                   exit_code;
+  };
+
+  /// A scene run without a stop (into results_full) and the same scene interrupted
+  /// after 12 steps, as by SIGTERM, and resumed (into results_restart). @p scene gives
+  /// the text for an output directory and extra lines of `subsection simulation`.
+  /// Checks the exit codes and that both runs take the same number of steps.
+  template <int dim>
+  struct RestartPair
+  {
+    RestartPair(
+      Harness                                                                    &harness,
+      const std::function<std::string(const std::string &, const std::string &)> &scene)
+        : full(std::make_unique<SceneRun<dim>>(scene("results_full", "")))
+    {
+      {
+        SceneRun<dim> interrupted(
+          scene("results_restart", "  set interrupt after steps = 12"));
+        harness.check("the interrupted run stops with exit code 3",
+                      interrupted.exit_code == 3);
+      }
+      resumed =
+        std::make_unique<SceneRun<dim>>(scene("results_restart", "  set resume = true"));
+      harness.check("the resumed run finishes", resumed->exit_code == 0);
+      harness.check("both runs end after the same number of steps",
+                    full->scene.time().step_number() ==
+                      resumed->scene.time().step_number());
+    }
+
+    std::unique_ptr<SceneRun<dim>> full, resumed;
   };
 } // namespace riprap_tests

@@ -43,19 +43,8 @@ int main(int argc, char **argv)
 {
   riprap_tests::Harness harness(argc, argv);
 
-  riprap_tests::SceneRun<2> full(scene("results_full", ""));
-  {
-    riprap_tests::SceneRun<2> interrupted(
-      scene("results_restart", "  set interrupt after steps = 12"));
-    harness.check("the interrupted run stops with exit code 3",
-                  interrupted.exit_code == 3);
-    harness.log("interrupted at t = " +
-                std::to_string(interrupted.scene.time().current_time()));
-  }
-  riprap_tests::SceneRun<2> resumed(scene("results_restart", "  set resume = true"));
-  harness.check("the resumed run finishes", resumed.exit_code == 0);
-  harness.check("both runs end after the same number of steps",
-                full.scene.time().step_number() == resumed.scene.time().step_number());
+  const riprap_tests::RestartPair<2> runs(harness, scene);
+  const auto                        &full = *runs.full, &resumed = *runs.resumed;
 
   harness.check("both runs end on the same mesh",
                 full.scene.fluid().n_dofs() == resumed.scene.fluid().n_dofs() &&

@@ -18,33 +18,12 @@ subsection simulation
 )" + extra +
            R"(
 end
-subsection mesh
-  set box = 0, 0 : 0.2, 0.125
-  set repetitions = 8, 5
-  subsection boundary 0
-    set condition = wall
-  end
-  subsection boundary 1
-    set condition = wall
-  end
-  subsection boundary 2
-    set condition = wall
-  end
-  subsection boundary 3
-    set condition = open
-  end
-end
+)" + riprap_tests::dam_break_tank("8, 5") +
+           R"(
 subsection refinement
   set every = 5
   set max level = 2
   set indicators = free surface
-end
-subsection fluid
-  set gravity = 0, -9.81
-  set linear tolerance = 1e-12
-end
-subsection phases
-  set initial water = box 0, 0 : 0.05, 0.1
 end
 subsection output
   set directory = )" +
@@ -58,17 +37,7 @@ int main(int argc, char **argv)
 {
   riprap_tests::Harness harness(argc, argv);
 
-  riprap_tests::SceneRun<2> full(scene("results_full", ""));
-  {
-    riprap_tests::SceneRun<2> interrupted(
-      scene("results_restart", "  set interrupt after steps = 12"));
-    harness.check("the interrupted run stops with exit code 3",
-                  interrupted.exit_code == 3);
-  }
-  riprap_tests::SceneRun<2> resumed(scene("results_restart", "  set resume = true"));
-  harness.check("the resumed run finishes", resumed.exit_code == 0);
-  harness.check("both runs end after the same number of steps",
-                full.scene.time().step_number() == resumed.scene.time().step_number());
+  const riprap_tests::RestartPair<2> runs(harness, scene);
   harness.check(
     "the CSV rows of both runs agree",
     riprap_tests::same_csv_rows(

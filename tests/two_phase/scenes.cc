@@ -30,30 +30,7 @@ subsection simulation
   set max cfl = 0.5
   set initial time step = 1e-4
 end
-subsection mesh
-  set box = 0, 0 : 0.2, 0.125
-  set repetitions = 32, 20
-  subsection boundary 0
-    set condition = wall
-  end
-  subsection boundary 1
-    set condition = wall
-  end
-  subsection boundary 2
-    set condition = wall
-  end
-  subsection boundary 3
-    set condition = open
-  end
-end
-subsection fluid
-  set gravity = 0, -9.81
-  set linear tolerance = 1e-12
-end
-subsection phases
-  set initial water = box 0, 0 : 0.05, 0.1
-end
-)",
+)" + riprap_tests::dam_break_tank("32, 20"),
                                       "dam_break");
   const auto               *phase = dam_break.scene.phase_field();
   harness.check("a two-phase scene has a phase field", phase != nullptr);
