@@ -754,6 +754,9 @@ namespace riprap {
   template <int dim>
   void NavierStokesProjection<dim>::build_momentum_amg(const double mass_coefficient)
   {
+    // Part of "solve momentum"; timed apart because its share decides how often to
+    // rebuild.
+    TimerOutput::Scope scope(timer, "fluid: momentum AMG setup");
     TrilinosWrappers::PreconditionAMG::AdditionalData amg;
     // The symmetric (elliptic) setup with Chebyshev smoothing is robust for this
     // mass- and viscosity-dominated matrix, where the non-symmetric one stalls.
