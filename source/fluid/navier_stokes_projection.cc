@@ -224,9 +224,7 @@ namespace riprap {
     const unsigned int rank = Utilities::MPI::this_mpi_process(communicator);
     {
       Assert(coefficients, ExcMessage("set_coefficients() must come first"));
-      // Components couple through the transpose part of a varying viscosity and
-      // through the grad-div penalty.
-      const bool coupled = !coefficients->uniform_viscosity() || grad_div_coefficient > 0;
+      const bool                   coupled = components_coupled();
       Table<2, DoFTools::Coupling> coupling(dim, dim);
       for (unsigned int c = 0; c < dim; ++c)
         for (unsigned int d = 0; d < dim; ++d)
@@ -333,43 +331,9 @@ namespace riprap {
   }
 
   template <int dim>
-  void NavierStokesProjection<dim>::assemble_density_laplace(const double time)
+  bool NavierStokesProjection<dim>::components_coupled() const
   {
-    const QGauss<dim>                       quadrature(pressure_fe->degree + 1);
-    FEValues<dim>                           fe_values(mapping,
-                            *pressure_fe,
-                            quadrature,
-                            update_gradients | update_JxW_values |
-                              update_quadrature_points);
-    const unsigned int                      n_dofs = pressure_fe->n_dofs_per_cell();
-    FullMatrix<double>                      laplace(n_dofs, n_dofs);
-    std::vector<types::global_dof_index>    dof_indices(n_dofs);
-    typename FluidCoefficients<dim>::Values values;
-    const double                            reference = coefficients->reference_density();
-
-    density_laplace = 0;
-    for (const auto &cell : pressure_dofs.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          fe_values.reinit(cell);
-          coefficients->evaluate(
-            cell, quadrature, fe_values.get_quadrature_points(), time, values);
-          laplace = 0;
-          for (const unsigned int q : fe_values.quadrature_point_indices())
-            {
-              const double weight = reference / values.density[q] * fe_values.JxW(q);
-              for (unsigned int i = 0; i < n_dofs; ++i)
-                for (unsigned int j = 0; j < n_dofs; ++j)
-                  laplace(i, j) +=
-                    weight * (fe_values.shape_grad(i, q) * fe_values.shape_grad(j, q));
-            }
-          cell->get_dof_indices(dof_indices);
-          increment_constraints.distribute_local_to_global(
-            laplace, dof_indices, density_laplace);
-        }
-    density_laplace.compress(VectorOperation::add);
-
-    density_laplace_preconditioner.initialize(density_laplace, poisson_amg_data());
+    return !coefficients->uniform_viscosity() || grad_div_coefficient > 0;
   }
 
   template <int dim>
@@ -474,7 +438,7 @@ namespace riprap {
       assemble_divergence(-a0 * coefficients->reference_density() / dt);
       const bool variable_density = !coefficients->uniform_density();
       if (variable_density)
-        assemble_density_laplace(new_time);
+        density_laplace_preconditioner.initialize(density_laplace, poisson_amg_data());
       SolverControl control(parameters.max_linear_iterations,
                             parameters.linear_tolerance * divergence_rhs.l2_norm());
       if (divergence_rhs.l2_norm() > 0)
@@ -575,7 +539,7 @@ namespace riprap {
         ReferenceCells::get_hypercube<dim>(), face_quadrature, f));
 
     const bool         full_stress        = !coefficients->uniform_viscosity();
-    const bool         coupled_components = full_stress || grad_div_coefficient > 0;
+    const bool         coupled_components = components_coupled();
     const bool         variable_density   = !coefficients->uniform_density();
     FullMatrix<double> component_coupling(coupled_components ? n_dofs : 0,
                                           coupled_components ? n_dofs : 0);
@@ -844,13 +808,22 @@ namespace riprap {
                             quadrature,
                             update_values | update_gradients | update_JxW_values |
                               update_quadrature_points);
-    FEValues<dim>     pressure_values(mapping, *pressure_fe, quadrature, update_values);
+    // Where the density varies, the operator -div((chi/rho) grad phi) of this step is
+    // assembled here too: it needs the same cells and coefficients.
+    const bool    variable_density = !coefficients->uniform_density();
+    FEValues<dim> pressure_values(
+      mapping,
+      *pressure_fe,
+      quadrature,
+      update_values | (variable_density ? update_gradients : update_default));
     const FEValuesExtractors::Vector velocities(0);
     const unsigned int               n_dofs = pressure_fe->n_dofs_per_cell();
     const unsigned int               n_q    = quadrature.size();
     std::vector<Tensor<1, dim>>      u(n_q);
     std::vector<double>              divergence(n_q);
     dealii::Vector<double>           local_divergence(n_dofs), local_rotational(n_dofs);
+    FullMatrix<double>               local_laplace(n_dofs, n_dofs);
+    const double                     chi = coefficients->reference_density();
     std::vector<types::global_dof_index>    dof_indices(n_dofs);
     typename FluidCoefficients<dim>::Values values;
 
@@ -858,6 +831,8 @@ namespace riprap {
            largest_speed = 0;
     divergence_rhs       = 0;
     rotational_rhs       = 0;
+    if (variable_density)
+      density_laplace = 0;
     for (const auto &cell : velocity_dofs.active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -872,10 +847,18 @@ namespace riprap {
 
           local_divergence = 0;
           local_rotational = 0;
+          local_laplace    = 0;
           double max_speed = 0;
           for (unsigned int q = 0; q < n_q; ++q)
             {
               const double JxW = fe_values.JxW(q);
+              if (variable_density)
+                for (unsigned int i = 0; i < n_dofs; ++i)
+                  for (unsigned int j = 0; j < n_dofs; ++j)
+                    local_laplace(i, j) += chi / values.density[q] *
+                                           (pressure_values.shape_grad(i, q) *
+                                            pressure_values.shape_grad(j, q)) *
+                                           JxW;
               energy += 0.5 * values.density[q] * u[q].norm_square() * JxW;
               divergence_squared += divergence[q] * divergence[q] * JxW;
               total_divergence += divergence[q] * JxW;
@@ -897,9 +880,14 @@ namespace riprap {
             local_divergence, dof_indices, divergence_rhs);
           pressure_constraints.distribute_local_to_global(
             local_rotational, dof_indices, rotational_rhs);
+          if (variable_density)
+            increment_constraints.distribute_local_to_global(
+              local_laplace, dof_indices, density_laplace);
         }
     divergence_rhs.compress(VectorOperation::add);
     rotational_rhs.compress(VectorOperation::add);
+    if (variable_density)
+      density_laplace.compress(VectorOperation::add);
 
     current_diagnostics.kinetic_energy = Utilities::MPI::sum(energy, communicator);
     current_diagnostics.divergence_l2 =

@@ -127,7 +127,9 @@ namespace riprap {
   private:
     void make_velocity_constraints(double time);
     void assemble_pressure_operators();
-    void assemble_density_laplace(double time);
+    /// The transpose part of a varying viscosity and the grad-div penalty couple the
+    /// velocity components in the momentum matrix.
+    bool                                                      components_coupled() const;
     dealii::TrilinosWrappers::PreconditionAMG::AdditionalData poisson_amg_data() const;
     void          assemble_momentum(double time, double mass_coefficient);
     void          build_momentum_amg(double mass_coefficient);
@@ -172,7 +174,8 @@ namespace riprap {
     dealii::TrilinosWrappers::SparseMatrix    pressure_laplace;
     dealii::TrilinosWrappers::SparseMatrix    pressure_mass;
     dealii::TrilinosWrappers::PreconditionAMG laplace_preconditioner;
-    // Where the density varies: -div(rho_ref / rho grad phi), rebuilt every step.
+    // Where the density varies: -div(chi / rho grad phi), assembled with the divergence
+    // in every step.
     dealii::TrilinosWrappers::SparseMatrix    density_laplace;
     dealii::TrilinosWrappers::PreconditionAMG density_laplace_preconditioner;
     std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> momentum_amg;
