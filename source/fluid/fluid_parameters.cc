@@ -52,9 +52,11 @@ namespace riprap {
                       "Iterations after which a linear solve is a failure.");
     prm.declare_entry(
       "momentum preconditioner",
-      "amg",
-      Selection("amg|ilu"),
-      "Preconditioner of GMRES for the momentum step: Trilinos ML AMG or ILU.");
+      "auto",
+      Selection("auto|amg|ilu|jacobi"),
+      "Preconditioner of GMRES for the momentum step: Trilinos ML AMG, ILU(0) or "
+      "Jacobi; 'auto': Jacobi where the density varies (the mass term dominates the "
+      "matrix at the steps the free surface allows), AMG otherwise.");
     prm.declare_entry(
       "grad-div penalty",
       "auto",
@@ -78,11 +80,12 @@ namespace riprap {
       "varies, 0 (none) at uniform density.");
     prm.declare_entry(
       "entropy residual factor", "1", Double(0), "c_E of the entropy viscosity.");
-    prm.declare_entry("momentum amg rebuild",
-                      "10",
-                      Integer(1),
-                      "Rebuild the momentum AMG every this many steps (and after a mesh "
-                      "change, or when its iterations have doubled); 1: every step.");
+    prm.declare_entry(
+      "momentum preconditioner rebuild",
+      "10",
+      Integer(1),
+      "Rebuild the momentum AMG or ILU every this many steps (and after a "
+      "mesh change, or when its iterations have doubled); 1: every step.");
   }
 
   namespace {
@@ -131,14 +134,18 @@ namespace riprap {
     initial_pressure = prm.get("initial pressure");
     check_function(file, "fluid/initial pressure", initial_pressure, dim, 1);
 
-    velocity_degree       = prm.get_integer("velocity degree");
-    rotational            = prm.get("pressure correction") == "rotational";
-    linear_tolerance      = prm.get_double("linear tolerance");
-    max_linear_iterations = prm.get_integer("max linear iterations");
-    momentum_amg          = prm.get("momentum preconditioner") == "amg";
-    momentum_amg_rebuild  = prm.get_integer("momentum amg rebuild");
-    grad_div              = automatic_or_number(file, "fluid/grad-div penalty");
-    entropy_viscosity     = automatic_or_number(file, "fluid/entropy viscosity");
-    entropy_residual      = prm.get_double("entropy residual factor");
+    velocity_degree                  = prm.get_integer("velocity degree");
+    rotational                       = prm.get("pressure correction") == "rotational";
+    linear_tolerance                 = prm.get_double("linear tolerance");
+    max_linear_iterations            = prm.get_integer("max linear iterations");
+    const std::string preconditioner = prm.get("momentum preconditioner");
+    momentum_preconditioner = preconditioner == "auto" ? MomentumPreconditioner::automatic
+                              : preconditioner == "amg" ? MomentumPreconditioner::amg
+                              : preconditioner == "ilu" ? MomentumPreconditioner::ilu
+                                                        : MomentumPreconditioner::jacobi;
+    momentum_rebuild        = prm.get_integer("momentum preconditioner rebuild");
+    grad_div                = automatic_or_number(file, "fluid/grad-div penalty");
+    entropy_viscosity       = automatic_or_number(file, "fluid/entropy viscosity");
+    entropy_residual        = prm.get_double("entropy residual factor");
   }
 } // namespace riprap

@@ -84,6 +84,34 @@ namespace riprap {
       return dofs;
     }
 
+    /// matrix += sum_k left_k right_k^T for an n x n row-major matrix, with the vectors
+    /// left_k, right_k stored one after the other; @p upper: only the entries j >= i
+    /// (of a symmetric sum). Flat loops that the compiler vectorises: the cell
+    /// matrices of Q2 in 3D are the largest part of the momentum assembly. Compiled
+    /// also for AVX2 (4 doubles at a time, chosen at load time where the CPU has it),
+    /// without FMA, so that every product and sum is rounded as in the plain version.
+    __attribute__((target_clones("avx2", "default"))) void add_outer_products(
+      const std::size_t n,
+      const std::size_t terms,
+      const double     *left,
+      const double     *right,
+      double           *matrix,
+      const bool        upper)
+    {
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          const std::size_t first = upper ? i : 0;
+          double *__restrict row  = matrix + i * n;
+          for (std::size_t k = 0; k < terms; ++k)
+            {
+              const double a                   = left[k * n + i];
+              const double *__restrict right_k = right + k * n;
+              for (std::size_t j = first; j < n; ++j)
+                row[j] += a * right_k[j];
+            }
+        }
+    }
+
     void check_convergence(const SolverControl &control, const std::string &what)
     {
       AssertThrow(control.last_check() == SolverControl::success,
@@ -126,6 +154,10 @@ namespace riprap {
     const bool varying      = !coefficients->uniform_density();
     grad_div_coefficient    = parameters.grad_div.value_or(varying ? 0.1 : 0.0);
     entropy_viscosity_limit = parameters.entropy_viscosity.value_or(varying ? 0.02 : 0.0);
+    using Choice            = FluidParameters::MomentumPreconditioner;
+    momentum_preconditioner_kind = parameters.momentum_preconditioner != Choice::automatic
+                                     ? parameters.momentum_preconditioner
+                                     : (varying ? Choice::jacobi : Choice::amg);
   }
 
   template <int dim>
@@ -223,19 +255,19 @@ namespace riprap {
 
     const unsigned int rank = Utilities::MPI::this_mpi_process(communicator);
     {
-      Assert(coefficients, ExcMessage("set_coefficients() must come first"));
-      const bool                   coupled = components_coupled();
+      // The components never couple in the matrix: what couples them is explicit
+      // (assemble_momentum()).
       Table<2, DoFTools::Coupling> coupling(dim, dim);
       for (unsigned int c = 0; c < dim; ++c)
         for (unsigned int d = 0; d < dim; ++d)
-          coupling[c][d] = c == d || coupled ? DoFTools::always : DoFTools::none;
+          coupling[c][d] = c == d ? DoFTools::always : DoFTools::none;
       TrilinosWrappers::SparsityPattern pattern(
         velocity_owned, velocity_owned, velocity_relevant, communicator);
       DoFTools::make_sparsity_pattern(
         velocity_dofs, coupling, pattern, velocity_constraints, false, rank);
       pattern.compress();
       momentum_matrix.reinit(pattern);
-      momentum_amg.reset();
+      momentum_preconditioner.reset();
       boundary_markers.clear();
     }
     const auto make_pressure_matrix = [&](const AffineConstraints<double> &constraints,
@@ -256,6 +288,7 @@ namespace riprap {
                           &velocity_older,
                           &velocity_rate,
                           &extrapolated_velocity,
+                          &initial_guess,
                           &momentum_rhs})
       owned->reinit(velocity_owned, communicator);
     for (Vector *ghosted : {&velocity_old_ghosted,
@@ -326,14 +359,10 @@ namespace riprap {
     pressure_mass.compress(VectorOperation::add);
     unit_integrals.compress(VectorOperation::add);
 
-    laplace_preconditioner.initialize(pressure_laplace, poisson_amg_data());
+    // Where the density varies the Poisson operator is density_laplace instead.
+    if (coefficients->uniform_density())
+      laplace_preconditioner.initialize(pressure_laplace, poisson_amg_data());
     mass_preconditioner.initialize(pressure_mass);
-  }
-
-  template <int dim>
-  bool NavierStokesProjection<dim>::components_coupled() const
-  {
-    return !coefficients->uniform_viscosity() || grad_div_coefficient > 0;
   }
 
   template <int dim>
@@ -426,6 +455,9 @@ namespace riprap {
         make_velocity_constraints(new_time);
       assemble_momentum(new_time, a0 / dt);
     }
+    initial_guess = velocity_old;
+    if (steps_taken > 0)
+      initial_guess.sadd(1 + dt / previous_dt, -dt / previous_dt, velocity_older);
     {
       TimerOutput::Scope scope(timer, "fluid: solve momentum");
       statistics.momentum_iterations = solve_momentum(a0 / dt);
@@ -521,14 +553,20 @@ namespace riprap {
     const unsigned int               n_dofs  = velocity_fe.n_dofs_per_cell();
     const unsigned int               n_q     = quadrature.size();
 
-    FullMatrix<double>                      scalar_matrix(n_base, n_base);
-    FullMatrix<double>                      local_matrix(n_dofs, n_dofs);
-    dealii::Vector<double>                  local_rhs(n_dofs);
-    std::vector<types::global_dof_index>    dof_indices(n_dofs);
-    std::vector<Tensor<1, dim>>             advecting(n_q), history(n_q);
-    std::vector<double>                     advecting_divergence(n_q), predictor(n_q);
-    std::vector<double>                     phi(n_base);
-    std::vector<Tensor<1, dim>>             grad_phi(n_base);
+    FullMatrix<double>                   scalar_matrix(n_base, n_base);
+    FullMatrix<double>                   local_matrix(n_dofs, n_dofs);
+    dealii::Vector<double>               local_rhs(n_dofs);
+    std::vector<types::global_dof_index> dof_indices(n_dofs);
+    std::vector<Tensor<1, dim>>          advecting(n_q), history(n_q);
+    std::vector<double>                  advecting_divergence(n_q), predictor(n_q);
+    std::vector<double>                  phi(n_base);
+    std::vector<Tensor<1, dim>>          grad_phi(n_base);
+    // The symmetric part of the scalar cell matrix at one point is a sum of outer
+    // products, mass and viscosity: sum_k left_k right_k^T; the convection is one more.
+    constexpr unsigned int n_terms = 1 + dim;
+    std::vector<double>    left(n_terms * n_base), right(n_terms * n_base);
+    std::vector<double>    advection(n_base), penalty_left(n_base);
+    FullMatrix<double> symmetric_part(n_base, n_base), convective_part(n_base, n_base);
     std::vector<Tensor<1, dim>>             face_advecting(face_quadrature.size());
     typename FluidCoefficients<dim>::Values values, face_coefficients;
 
@@ -538,17 +576,26 @@ namespace riprap {
       face_points.push_back(QProjector<dim>::project_to_face(
         ReferenceCells::get_hypercube<dim>(), face_quadrature, f));
 
-    const bool         full_stress        = !coefficients->uniform_viscosity();
-    const bool         coupled_components = components_coupled();
-    const bool         variable_density   = !coefficients->uniform_density();
-    FullMatrix<double> component_coupling(coupled_components ? n_dofs : 0,
-                                          coupled_components ? n_dofs : 0);
+    const bool full_stress      = !coefficients->uniform_viscosity();
+    const bool variable_density = !coefficients->uniform_density();
+    // What couples the velocity components, the transpose part of mu (grad u + grad
+    // u^T) and the grad-div penalty, is lagged to u^n, so that the matrix holds no
+    // coupling between components: a third of the entries of the coupled matrix, and
+    // a cheaper preconditioner (doc/method.md, "Momentum step").
+    // The convection: rho u*.grad u . v, or its skew-symmetric form where the density
+    // varies (below).
+    const double forward = variable_density ? 0.5 : 1, backward = 1 - forward;
+    const bool   grad_div        = grad_div_coefficient > 0;
+    const bool   lagged_coupling = full_stress || grad_div;
+    std::array<FullMatrix<double>, dim> directional_penalty;
+    for (auto &matrix : directional_penalty)
+      matrix.reinit(grad_div ? n_base : 0, grad_div ? n_base : 0);
 
     // Entropy viscosity (Guermond, Pasquetti & Popov 2011) from the residual of the
     // kinetic energy equation dE/dt + u.grad E, E = |u|^2/2, over the last step: large
     // where the flow is under-resolved, of the order of the truncation error elsewhere.
     std::vector<Tensor<1, dim>> now(n_q), before(n_q);
-    std::vector<Tensor<2, dim>> now_gradient(n_q);
+    std::vector<Tensor<2, dim>> now_gradient(n_q); // of u^n, also for the lagged terms
     const double                energy_scale =
       current_diagnostics.max_speed * current_diagnostics.max_speed;
     const auto entropy_viscosity = [&](const double node_spacing) {
@@ -559,7 +606,6 @@ namespace riprap {
       if (previous_dt == 0 || energy_scale == 0)
         return 0.0;
       fe_values[velocities].get_function_values(velocity_old_ghosted, now);
-      fe_values[velocities].get_function_gradients(velocity_old_ghosted, now_gradient);
       fe_values[velocities].get_function_values(velocity_older_ghosted, before);
       for (unsigned int q = 0; q < n_q; ++q)
         {
@@ -592,13 +638,17 @@ namespace riprap {
           coefficients->evaluate(
             cell, quadrature, fe_values.get_quadrature_points(), time, values);
 
+          if (lagged_coupling || entropy_viscosity_limit > 0)
+            fe_values[velocities].get_function_gradients(velocity_old_ghosted,
+                                                         now_gradient);
           const double h = cell->minimum_vertex_distance();
           const double artificial_viscosity =
             entropy_viscosity_limit > 0 ? entropy_viscosity(h / velocity_fe.degree) : 0;
-          scalar_matrix = 0;
-          local_rhs     = 0;
-          if (coupled_components)
-            component_coupling = 0;
+          symmetric_part  = 0;
+          convective_part = 0;
+          local_rhs       = 0;
+          for (auto &matrix : directional_penalty)
+            matrix = 0;
           for (unsigned int q = 0; q < n_q; ++q)
             {
               for (unsigned int b = 0; b < n_base; ++b)
@@ -622,28 +672,41 @@ namespace riprap {
                  (variable_density ? 0 : 0.5 * rho * advecting_divergence[q]) +
                  values.penalty[q]) *
                 JxW;
-              const double forward = variable_density ? 0.5 : 1, backward = 1 - forward;
-              for (unsigned int i = 0; i < n_base; ++i)
-                for (unsigned int j = 0; j < n_base; ++j)
-                  scalar_matrix(i, j) += reaction * phi[i] * phi[j] +
-                                         forward * phi[i] * (convection * grad_phi[j]) -
-                                         backward * phi[j] * (convection * grad_phi[i]) +
-                                         mu_JxW * (grad_phi[i] * grad_phi[j]);
-              // The transpose part of mu (grad u + grad u^T) and the grad-div penalty
-              // c rho h^2 (a0/dt) (div u, div v) couple the components.
-              if (coupled_components)
+              // reaction phi_i phi_j + mu grad phi_i . grad phi_j (symmetric), and
+              // phi_i (c . grad phi_j), which enters as forward P_ij - backward P_ji.
+              for (unsigned int b = 0; b < n_base; ++b)
                 {
-                  const double transpose = full_stress ? values.viscosity[q] * JxW : 0;
-                  const double penalty =
-                    grad_div_coefficient * mass * mass_coefficient * h * h * JxW;
-                  for (unsigned int i = 0; i < n_base; ++i)
-                    for (unsigned int j = 0; j < n_base; ++j)
-                      for (unsigned int c = 0; c < dim; ++c)
-                        for (unsigned int d = 0; d < dim; ++d)
-                          component_coupling(dofs_of[i][c], dofs_of[j][d]) +=
-                            transpose * grad_phi[j][c] * grad_phi[i][d] +
-                            penalty * grad_phi[i][c] * grad_phi[j][d];
+                  advection[b] = convection * grad_phi[b];
+                  left[b]      = reaction * phi[b];
+                  right[b]     = phi[b];
+                  for (unsigned int d = 0; d < dim; ++d)
+                    {
+                      left[(1 + d) * n_base + b]  = mu_JxW * grad_phi[b][d];
+                      right[(1 + d) * n_base + b] = grad_phi[b][d];
+                    }
                 }
+              add_outer_products(
+                n_base, n_terms, left.data(), right.data(), &symmetric_part(0, 0), true);
+              add_outer_products(
+                n_base, 1, phi.data(), advection.data(), &convective_part(0, 0), false);
+              // The grad-div penalty g(u, v) = gamma (div u, div v), gamma = c rho h^2
+              // a0/dt, as D(u^(n+1), v) - (D - g)(u^n, v) with the part that does not
+              // couple the components, D(u, v) = gamma dim sum_c (d_c u_c, d_c v_c):
+              // D - g >= 0 (Cauchy-Schwarz) keeps the lag stable.
+              const double gamma =
+                grad_div_coefficient * mass * mass_coefficient * h * h * JxW;
+              if (grad_div)
+                for (unsigned int c = 0; c < dim; ++c)
+                  {
+                    for (unsigned int b = 0; b < n_base; ++b)
+                      penalty_left[b] = gamma * dim * grad_phi[b][c];
+                    add_outer_products(n_base,
+                                       1,
+                                       penalty_left.data(),
+                                       &right[(1 + c) * n_base],
+                                       &directional_penalty[c](0, 0),
+                                       true);
+                  }
 
               const double history_density =
                 variable_density ? values.previous_density[q] : rho;
@@ -651,11 +714,31 @@ namespace riprap {
                 (history_density * history[q] + values.body_force[q] +
                  values.penalty[q] * values.penalty_velocity[q]) *
                 JxW;
+              // Lagged: -(mu grad u^T, grad v) and (D - g)(u^n, v) per test component.
+              Tensor<2, dim> lagged_stress;
+              if (lagged_coupling)
+                {
+                  const Tensor<2, dim> &gradient = now_gradient[q];
+                  if (full_stress)
+                    lagged_stress = -values.viscosity[q] * JxW * transpose(gradient);
+                  const double divergence = trace(gradient);
+                  for (unsigned int c = 0; c < dim; ++c)
+                    lagged_stress[c][c] += gamma * (dim * gradient[c][c] - divergence);
+                }
               for (unsigned int b = 0; b < n_base; ++b)
-                for (unsigned int c = 0; c < dim; ++c)
-                  local_rhs(dofs_of[b][c]) +=
-                    force[c] * phi[b] + predictor[q] * grad_phi[b][c] * JxW;
+                {
+                  const Tensor<1, dim> traction = lagged_stress * grad_phi[b];
+                  for (unsigned int c = 0; c < dim; ++c)
+                    local_rhs(dofs_of[b][c]) += force[c] * phi[b] +
+                                                predictor[q] * grad_phi[b][c] * JxW +
+                                                traction[c];
+                }
             }
+          for (unsigned int i = 0; i < n_base; ++i)
+            for (unsigned int j = 0; j < n_base; ++j)
+              scalar_matrix(i, j) = symmetric_part(std::min(i, j), std::max(i, j)) +
+                                    forward * convective_part(i, j) -
+                                    backward * convective_part(j, i);
 
           // Open boundaries: the prescribed pressure as a normal traction, and the
           // inflow part of the convective flux made dissipative (backflow stability).
@@ -704,9 +787,10 @@ namespace riprap {
           for (unsigned int i = 0; i < n_base; ++i)
             for (unsigned int j = 0; j < n_base; ++j)
               for (unsigned int c = 0; c < dim; ++c)
-                local_matrix(dofs_of[i][c], dofs_of[j][c]) = scalar_matrix(i, j);
-          if (coupled_components)
-            local_matrix.add(1.0, component_coupling);
+                local_matrix(dofs_of[i][c], dofs_of[j][c]) =
+                  scalar_matrix(i, j) +
+                  (grad_div ? directional_penalty[c](std::min(i, j), std::max(i, j))
+                            : 0.0);
           cell->get_dof_indices(dof_indices);
           velocity_constraints.distribute_local_to_global(
             local_matrix, local_rhs, dof_indices, momentum_matrix, momentum_rhs);
@@ -716,81 +800,92 @@ namespace riprap {
   }
 
   template <int dim>
-  void NavierStokesProjection<dim>::build_momentum_amg(const double mass_coefficient)
+  void NavierStokesProjection<dim>::build_momentum_preconditioner(
+    const double mass_coefficient)
   {
     // Part of "solve momentum"; timed apart because its share decides how often to
     // rebuild.
-    TimerOutput::Scope scope(timer, "fluid: momentum AMG setup");
-    TrilinosWrappers::PreconditionAMG::AdditionalData amg;
-    // The symmetric (elliptic) setup with Chebyshev smoothing is robust for this
-    // mass- and viscosity-dominated matrix, where the non-symmetric one stalls.
-    amg.elliptic              = true;
-    amg.higher_order_elements = true;
-    amg.smoother_sweeps       = 2;
-    amg.aggregation_threshold = 0.02;
-    DoFTools::extract_constant_modes(
-      velocity_dofs, ComponentMask(dim, true), amg.constant_modes);
-    momentum_amg = std::make_unique<TrilinosWrappers::PreconditionAMG>();
-    momentum_amg->initialize(momentum_matrix, amg);
-    steps_since_amg_build      = 0;
-    iterations_after_amg_build = numbers::invalid_unsigned_int;
-    amg_mass_coefficient       = mass_coefficient;
+    TimerOutput::Scope scope(timer, "fluid: momentum preconditioner setup");
+    using Choice = FluidParameters::MomentumPreconditioner;
+    if (momentum_preconditioner_kind == Choice::amg)
+      {
+        TrilinosWrappers::PreconditionAMG::AdditionalData amg;
+        // The symmetric (elliptic) setup with Chebyshev smoothing is robust for this
+        // mass- and viscosity-dominated matrix, where the non-symmetric one stalls.
+        amg.elliptic              = true;
+        amg.higher_order_elements = true;
+        amg.smoother_sweeps       = 2;
+        amg.aggregation_threshold = 0.02;
+        DoFTools::extract_constant_modes(
+          velocity_dofs, ComponentMask(dim, true), amg.constant_modes);
+        auto preconditioner = std::make_unique<TrilinosWrappers::PreconditionAMG>();
+        preconditioner->initialize(momentum_matrix, amg);
+        momentum_preconditioner = std::move(preconditioner);
+      }
+    else if (momentum_preconditioner_kind == Choice::ilu)
+      {
+        auto preconditioner = std::make_unique<TrilinosWrappers::PreconditionILU>();
+        preconditioner->initialize(momentum_matrix);
+        momentum_preconditioner = std::move(preconditioner);
+      }
+    else
+      {
+        auto preconditioner = std::make_unique<TrilinosWrappers::PreconditionJacobi>();
+        preconditioner->initialize(momentum_matrix);
+        momentum_preconditioner = std::move(preconditioner);
+      }
+    steps_since_preconditioner_build      = 0;
+    iterations_after_preconditioner_build = numbers::invalid_unsigned_int;
+    preconditioner_mass_coefficient       = mass_coefficient;
   }
 
   template <int dim>
   unsigned int NavierStokesProjection<dim>::solve_momentum(const double mass_coefficient)
   {
-    velocity_new = extrapolated_velocity;
+    velocity_new = initial_guess;
     velocity_constraints.set_zero(velocity_new);
     const double tolerance = parameters.linear_tolerance * momentum_rhs.l2_norm();
     const SolverGMRES<Vector>::AdditionalData restart(50, true);
     SolverControl control(parameters.max_linear_iterations, tolerance);
-    if (!parameters.momentum_amg)
-      {
-        TrilinosWrappers::PreconditionILU preconditioner;
-        preconditioner.initialize(momentum_matrix);
-        SolverGMRES<Vector>(control, restart)
-          .solve(momentum_matrix, velocity_new, momentum_rhs, preconditioner);
-        check_convergence(control, "the momentum solve");
-        velocity_constraints.distribute(velocity_new);
-        return control.last_step();
-      }
 
-    // The AMG hierarchy is costly to build and the matrix changes little from step to
-    // step: it is kept for `momentum amg rebuild` steps unless the iterations have
-    // doubled or the mass term (the bulk of the diagonal, whose growth the Chebyshev
-    // smoother's eigenvalue bound does not follow) changed by more than 10 %. A kept
-    // hierarchy that fails within 50 iterations is rebuilt and the solve repeated.
-    const bool stale = !momentum_amg ||
-                       steps_since_amg_build >= parameters.momentum_amg_rebuild ||
-                       last_momentum_iterations > 2 * iterations_after_amg_build + 2 ||
-                       std::abs(mass_coefficient / amg_mass_coefficient - 1) > 0.1;
+    // A preconditioner is costly to build and the matrix changes little from step to
+    // step: it is kept for `momentum preconditioner rebuild` steps unless the
+    // iterations have doubled or the mass term (the bulk of the diagonal, whose growth
+    // the Chebyshev smoother's eigenvalue bound does not follow) changed by more than
+    // 10 %. A kept one that fails within 50 iterations is rebuilt and the solve
+    // repeated. Jacobi costs nothing to build: it is built every step.
+    const bool stale =
+      !momentum_preconditioner ||
+      momentum_preconditioner_kind == FluidParameters::MomentumPreconditioner::jacobi ||
+      steps_since_preconditioner_build >= parameters.momentum_rebuild ||
+      last_momentum_iterations > 2 * iterations_after_preconditioner_build + 2 ||
+      std::abs(mass_coefficient / preconditioner_mass_coefficient - 1) > 0.1;
     bool solved = false;
     if (stale)
-      build_momentum_amg(mass_coefficient);
+      build_momentum_preconditioner(mass_coefficient);
     else
       try
         {
           SolverControl trial(50, tolerance);
           SolverGMRES<Vector>(trial, restart)
-            .solve(momentum_matrix, velocity_new, momentum_rhs, *momentum_amg);
+            .solve(momentum_matrix, velocity_new, momentum_rhs, *momentum_preconditioner);
           control.check(trial.last_step(), trial.last_value());
           solved = true;
         }
       catch (const SolverControl::NoConvergence &)
         {
-          build_momentum_amg(mass_coefficient);
-          velocity_new = extrapolated_velocity;
+          build_momentum_preconditioner(mass_coefficient);
+          velocity_new = initial_guess;
           velocity_constraints.set_zero(velocity_new);
         }
     if (!solved)
       SolverGMRES<Vector>(control, restart)
-        .solve(momentum_matrix, velocity_new, momentum_rhs, *momentum_amg);
+        .solve(momentum_matrix, velocity_new, momentum_rhs, *momentum_preconditioner);
     check_convergence(control, "the momentum solve");
-    ++steps_since_amg_build;
+    ++steps_since_preconditioner_build;
     last_momentum_iterations = control.last_step();
-    iterations_after_amg_build =
-      std::min(iterations_after_amg_build, control.last_step());
+    iterations_after_preconditioner_build =
+      std::min(iterations_after_preconditioner_build, control.last_step());
     velocity_constraints.distribute(velocity_new);
     return control.last_step();
   }

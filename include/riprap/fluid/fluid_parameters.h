@@ -23,8 +23,15 @@ namespace riprap {
     bool                rotational            = true;
     double              linear_tolerance      = 1e-8;
     unsigned int        max_linear_iterations = 1000;
-    bool                momentum_amg          = true;
-    unsigned int        momentum_amg_rebuild  = 10;
+    enum class MomentumPreconditioner
+    {
+      automatic, ///< chosen by the scene (see .cc)
+      amg,
+      ilu,
+      jacobi
+    };
+    MomentumPreconditioner momentum_preconditioner = MomentumPreconditioner::automatic;
+    unsigned int           momentum_rebuild        = 10;
     /// Stabilisation of the momentum step; empty: chosen by the scene (see .cc).
     std::optional<double> grad_div;
     std::optional<double> entropy_viscosity;

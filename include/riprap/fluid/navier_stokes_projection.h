@@ -33,11 +33,15 @@ namespace riprap {
    * One step from t^n to t^(n+1):
    *  1. momentum, semi-implicit in the extrapolated velocity u*:
    *       rho (a0 u + a1 u^n + a2 u^(n-1)) / dt + rho u*.grad u + rho/2 div(u*) u
-   *       - div(mu grad u [+ mu grad u^T]) + kappa u = f + kappa u_s - grad p#,
-   *     (the transpose term only where the viscosity varies),
+   *       - div(mu grad u) + kappa u + gamma D(u) = f + kappa u_s - grad p#
+   *       + div(mu grad u^n^T) + gamma (D(u^n) - grad div u^n),
+   *     where the viscosity varies the transpose term, and the grad-div penalty gamma
+   *     (D its part within each component) lagged to u^n, so that the matrix does not
+   *     couple the components;
    *     p# = p^n + pressure increments extrapolated from the last two steps;
    *  2. pressure increment, constant coefficient (Guermond & Salgado 2009):
-   *       -lap phi = -(a0 chi / dt) div u,   chi = reference density;
+   *       -lap phi = -(a0 chi / dt) div u,   chi = reference density,
+   *     or -div((chi / rho) grad phi) on the left where the density varies;
    *  3. p^(n+1) = p^n + phi - [mu div u]  (bracket: rotational form only, L2-projected).
    * The Poisson matrix and its AMG preconditioner depend on the mesh only and are built
    * in setup_dofs(). Material values and forcing enter through FluidCoefficients.
@@ -127,12 +131,9 @@ namespace riprap {
   private:
     void make_velocity_constraints(double time);
     void assemble_pressure_operators();
-    /// The transpose part of a varying viscosity and the grad-div penalty couple the
-    /// velocity components in the momentum matrix.
-    bool                                                      components_coupled() const;
     dealii::TrilinosWrappers::PreconditionAMG::AdditionalData poisson_amg_data() const;
     void          assemble_momentum(double time, double mass_coefficient);
-    void          build_momentum_amg(double mass_coefficient);
+    void          build_momentum_preconditioner(double mass_coefficient);
     const Vector &boundary_marker(dealii::types::boundary_id id) const;
     unsigned int  solve_momentum(double mass_coefficient);
     /// Divergence terms for the pressure step and the diagnostics of the new velocity.
@@ -178,14 +179,15 @@ namespace riprap {
     // in every step.
     dealii::TrilinosWrappers::SparseMatrix    density_laplace;
     dealii::TrilinosWrappers::PreconditionAMG density_laplace_preconditioner;
-    std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> momentum_amg;
-    mutable std::map<dealii::types::boundary_id, Vector>       boundary_markers;
-    double       grad_div_coefficient    = 0; ///< c of c rho h^2 (a0/dt) (div u, div v)
-    double       entropy_viscosity_limit = 0; ///< c_max of the entropy viscosity
-    unsigned int steps_since_amg_build   = 0;
-    unsigned int iterations_after_amg_build = 0;
-    unsigned int last_momentum_iterations   = 0;
-    double       amg_mass_coefficient       = 0;
+    std::unique_ptr<dealii::TrilinosWrappers::PreconditionBase> momentum_preconditioner;
+    mutable std::map<dealii::types::boundary_id, Vector>        boundary_markers;
+    double grad_div_coefficient    = 0; ///< c of c rho h^2 (a0/dt) (div u, div v)
+    double entropy_viscosity_limit = 0; ///< c_max of the entropy viscosity
+    FluidParameters::MomentumPreconditioner momentum_preconditioner_kind{};
+    unsigned int                            steps_since_preconditioner_build      = 0;
+    unsigned int                            iterations_after_preconditioner_build = 0;
+    unsigned int                            last_momentum_iterations              = 0;
+    double                                  preconditioner_mass_coefficient       = 0;
     dealii::TrilinosWrappers::PreconditionJacobi mass_preconditioner;
 
     // Time levels (owned) and their ghosted copies for assembly and output.
@@ -193,7 +195,7 @@ namespace riprap {
     Vector pressure_old, increment_old, increment_older;
     Vector velocity_old_ghosted, velocity_older_ghosted, velocity_rate_ghosted;
     Vector pressure_old_ghosted, increment_old_ghosted, increment_older_ghosted;
-    Vector extrapolated_velocity, extrapolated_velocity_ghosted;
+    Vector extrapolated_velocity, extrapolated_velocity_ghosted, initial_guess;
     Vector velocity_history_ghosted, pressure_predictor_ghosted;
     Vector momentum_rhs, divergence_rhs, rotational_rhs, unit_integrals;
 
