@@ -181,6 +181,15 @@ end
                       resumed->scene.time().step_number());
     }
 
+    /// Whether the CSV rows of both runs agree to @p tolerance (same_csv_rows()).
+    bool same_rows(Harness &harness, const double tolerance) const
+    {
+      return same_csv_rows(harness,
+                           "results_full/time_series.csv",
+                           "results_restart/time_series.csv",
+                           tolerance);
+    }
+
     std::unique_ptr<SceneRun<dim>> full, resumed;
   };
 } // namespace riprap_tests

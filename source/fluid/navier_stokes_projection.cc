@@ -431,9 +431,13 @@ namespace riprap {
         extrapolation      = omega;
       }
 
-    // u* = (1 + omega) u^n - omega u^(n-1); history term -(a1 u^n + a2 u^(n-1)) / dt.
-    extrapolated_velocity = velocity_old;
-    extrapolated_velocity.sadd(1 + extrapolation, -extrapolation, velocity_older);
+    // The linear extrapolation (1 + omega) u^n - omega u^(n-1) starts the momentum
+    // solve; it is u* where the scheme is BDF2, else u* = u^n. History term
+    // -(a1 u^n + a2 u^(n-1)) / dt.
+    initial_guess = velocity_old;
+    if (steps_taken > 0)
+      initial_guess.sadd(1 + dt / previous_dt, -dt / previous_dt, velocity_older);
+    extrapolated_velocity         = extrapolation > 0 ? initial_guess : velocity_old;
     extrapolated_velocity_ghosted = extrapolated_velocity;
     velocity_rate                 = velocity_old;
     velocity_rate.sadd(-a1 / dt, -a2 / dt, velocity_older);
@@ -455,9 +459,6 @@ namespace riprap {
         make_velocity_constraints(new_time);
       assemble_momentum(new_time, a0 / dt);
     }
-    initial_guess = velocity_old;
-    if (steps_taken > 0)
-      initial_guess.sadd(1 + dt / previous_dt, -dt / previous_dt, velocity_older);
     {
       TimerOutput::Scope scope(timer, "fluid: solve momentum");
       statistics.momentum_iterations = solve_momentum(a0 / dt);

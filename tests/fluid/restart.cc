@@ -67,9 +67,6 @@ int main(int argc, char **argv)
   harness.check("final pressures agree to 1e-7 relative",
                 largest_difference < 1e-7 * largest_value);
 
-  harness.check(
-    "the CSV rows of both runs agree",
-    riprap_tests::same_csv_rows(
-      harness, "results_full/time_series.csv", "results_restart/time_series.csv", 1e-7));
+  harness.check("the CSV rows of both runs agree", runs.same_rows(harness, 1e-7));
   return 0;
 }

@@ -38,9 +38,6 @@ int main(int argc, char **argv)
   riprap_tests::Harness harness(argc, argv);
 
   const riprap_tests::RestartPair<2> runs(harness, scene);
-  harness.check(
-    "the CSV rows of both runs agree",
-    riprap_tests::same_csv_rows(
-      harness, "results_full/time_series.csv", "results_restart/time_series.csv", 1e-7));
+  harness.check("the CSV rows of both runs agree", runs.same_rows(harness, 1e-7));
   return 0;
 }
