@@ -273,7 +273,8 @@ namespace riprap {
                                  "min_fraction",
                                  "max_fraction",
                                  "phase_courant",
-                                 "surface_front"})
+                                 "surface_front",
+                                 "water_front"})
         csv_columns.emplace_back(column);
     for (const auto id : force_boundaries)
       for (unsigned int d = 0; d < dim; ++d)
@@ -501,7 +502,8 @@ namespace riprap {
                     phase_diagnostics.min_fraction,
                     phase_diagnostics.max_fraction,
                     phase_diagnostics.courant,
-                    phase_diagnostics.surface_front});
+                    phase_diagnostics.surface_front,
+                    phase_diagnostics.water_front});
       }
     for (const auto id : force_boundaries)
       {

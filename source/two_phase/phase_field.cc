@@ -43,7 +43,7 @@ namespace riprap {
     faces.reinit(cell_dofs, mapping);
     face_fluxes.reinit(faces, communicator);
     alpha.reinit(faces.partitioner);
-    previous_alpha.reinit(faces.partitioner);
+    step_start_alpha.reinit(faces.partitioner);
     flux.clear();
     flux_rate = 0;
 
@@ -140,7 +140,6 @@ namespace riprap {
           alpha.local_element(faces.index(cell)) = water / total;
         }
     alpha.update_ghost_values();
-    previous_alpha = alpha;
     update_derived_fields();
     current_diagnostics.water_inflow = 0;
     update_diagnostics();
@@ -215,12 +214,12 @@ namespace riprap {
     // Heun's method (SSP-RK2): each stage is bounded, so is their mean. On the
     // reversed vortex at 128^2 it lowered the shape error from 0.064 (one stage) to
     // 0.012 at the same Courant number.
-    previous_alpha = alpha;
-    double inflow  = transport_stage(dt, centre_gradient);
+    step_start_alpha = alpha;
+    double inflow    = transport_stage(dt, centre_gradient);
     inflow += transport_stage(dt, centre_gradient);
     for (unsigned int i = 0; i < n_owned; ++i)
       alpha.local_element(i) =
-        0.5 * (previous_alpha.local_element(i) + alpha.local_element(i));
+        0.5 * (step_start_alpha.local_element(i) + alpha.local_element(i));
     alpha.update_ghost_values();
     current_diagnostics.water_inflow += 0.5 * inflow;
     current_diagnostics.courant = dt * flux_rate;
@@ -374,8 +373,7 @@ namespace riprap {
     const auto         seen  = [trace](const double a) {
       return std::clamp((a - trace) / (1 - 2 * trace), 0.0, 1.0);
     };
-    values.water          = seen(alpha.local_element(index));
-    values.previous_water = seen(previous_alpha.local_element(index));
+    values.water = seen(alpha.local_element(index));
     if (phase_parameters.surface_tension == 0)
       {
         values.curvature.clear();
@@ -584,6 +582,20 @@ namespace riprap {
                 }
             }
         }
+    double water_front = -std::numeric_limits<double>::max();
+    for (const auto &cell : cell_dofs.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const unsigned int i = faces.index(cell);
+          const double       a = alpha.local_element(i);
+          if (a >= 0.5)
+            water_front = std::max(
+              water_front, faces.centre[i][0] + (a - 0.5) * cell->extent_in_direction(0));
+        }
+    water_front                       = Utilities::MPI::max(water_front, communicator);
+    current_diagnostics.water_front   = water_front > -std::numeric_limits<double>::max()
+                                          ? water_front
+                                          : std::numeric_limits<double>::quiet_NaN();
     front                             = Utilities::MPI::max(front, communicator);
     current_diagnostics.surface_front = front > -std::numeric_limits<double>::max()
                                           ? front
@@ -624,7 +636,6 @@ namespace riprap {
   void PhaseField<dim>::take_transferred_fraction()
   {
     alpha.update_ghost_values();
-    previous_alpha = alpha;
     transfer.reset();
     update_derived_fields();
     update_diagnostics();

@@ -32,7 +32,6 @@ namespace riprap {
       void resize(unsigned int n_points);
 
       std::vector<double>                 density;
-      std::vector<double>                 previous_density; ///< at the step's start
       std::vector<double>                 viscosity;
       std::vector<dealii::Tensor<1, dim>> body_force;
       std::vector<double>                 penalty;
@@ -58,8 +57,7 @@ namespace riprap {
       return true;
     }
 
-    /// Whether the density is the same everywhere and at all times (then
-    /// previous_density need not be filled).
+    /// Whether the density is the same everywhere and at all times.
     virtual bool uniform_density() const
     {
       return true;

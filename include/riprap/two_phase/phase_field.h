@@ -97,9 +97,8 @@ namespace riprap {
     struct PointValues
     {
       /// alpha_1: the cell's mean, with traces of less than 1e-6 of one phase in a
-      /// cell of the other taken as pure; now and before the last step.
-      double water          = 0;
-      double previous_water = 0;
+      /// cell of the other taken as pure.
+      double water = 0;
       /// At the points, with surface tension only (empty without).
       std::vector<double>                 curvature;
       std::vector<dealii::Tensor<1, dim>> gradient; ///< grad alpha_s, the CSF delta
@@ -140,7 +139,11 @@ namespace riprap {
       double volume_balance = 0;
       double courant        = 0; ///< of the last step
       /// Largest x of the surface alpha_1 = 1/2 (level set zero); NaN without one.
-      double       surface_front         = 0;
+      double surface_front = 0;
+      /// Largest x the water reaches by its cells: x_c + (alpha_1 - 1/2) h_x over the
+      /// cells with alpha_1 >= 1/2, as a finite-volume code measures its surface. The
+      /// level-set zero of the smoothed field falls behind it at a thin tongue.
+      double       water_front           = 0;
       unsigned int correction_iterations = 0;
     };
     const Diagnostics &diagnostics() const;
@@ -193,7 +196,7 @@ namespace riprap {
     double                                 finest_cell = 0; ///< smallest vertex distance
     std::unique_ptr<dealii::Function<dim>> inflow_fraction;
 
-    CellVector  alpha, previous_alpha;
+    CellVector  alpha, step_start_alpha;
     NodalVector smoothed, diffused, curvature, level_set;       // ghosted
     NodalVector lumped_mass;                                    // owned
     dealii::TrilinosWrappers::SparseMatrix    smoothing_matrix; // M + eps^2 K
