@@ -81,6 +81,21 @@ namespace riprap {
     prm.declare_entry(
       "entropy residual factor", "1", Double(0), "c_E of the entropy viscosity.");
     prm.declare_entry(
+      "no-slip walls",
+      "auto",
+      Selection("auto|strong|weak"),
+      "How walls impose u = 0: 'strong' at the nodes; 'weak' the normal component at "
+      "the nodes and the tangential ones by Nitsche's method (Bazilevs & Hughes 2007), "
+      "which on a mesh too coarse for the boundary layer lets the wall slip a little "
+      "instead of holding the whole first cell back, and becomes no-slip as h falls; "
+      "'auto': weak where the density varies, strong otherwise.");
+    prm.declare_entry("wall penalty",
+                      "2",
+                      Double(1),
+                      "Factor C of the Nitsche penalty C k^2 mu / h of weak walls (k the "
+                      "velocity degree, h the cell's size normal to the wall); above 1 "
+                      "for stability, large: closer to strong.");
+    prm.declare_entry(
       "momentum preconditioner rebuild",
       "10",
       Integer(1),
@@ -147,5 +162,10 @@ namespace riprap {
     grad_div                = automatic_or_number(file, "fluid/grad-div penalty");
     entropy_viscosity       = automatic_or_number(file, "fluid/entropy viscosity");
     entropy_residual        = prm.get_double("entropy residual factor");
+    const std::string walls = prm.get("no-slip walls");
+    no_slip_walls           = walls == "auto"     ? NoSlipWalls::automatic
+                              : walls == "strong" ? NoSlipWalls::strong
+                                                  : NoSlipWalls::weak;
+    wall_penalty            = prm.get_double("wall penalty");
   }
 } // namespace riprap

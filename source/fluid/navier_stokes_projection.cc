@@ -154,7 +154,10 @@ namespace riprap {
     const bool varying      = !coefficients->uniform_density();
     grad_div_coefficient    = parameters.grad_div.value_or(varying ? 0.1 : 0.0);
     entropy_viscosity_limit = parameters.entropy_viscosity.value_or(varying ? 0.02 : 0.0);
-    using Choice            = FluidParameters::MomentumPreconditioner;
+    using Walls             = FluidParameters::NoSlipWalls;
+    weak_walls              = parameters.no_slip_walls == Walls::weak ||
+                 (parameters.no_slip_walls == Walls::automatic && varying);
+    using Choice                 = FluidParameters::MomentumPreconditioner;
     momentum_preconditioner_kind = parameters.momentum_preconditioner != Choice::automatic
                                      ? parameters.momentum_preconditioner
                                      : (varying ? Choice::jacobi : Choice::amg);
@@ -169,7 +172,10 @@ namespace riprap {
 
     std::set<types::boundary_id> slip_ids;
     for (const auto &[id, condition] : mesh.boundaries)
-      if (condition.type == BoundaryType::wall)
+      if (condition.type == BoundaryType::slip ||
+          (condition.type == BoundaryType::wall && weak_walls))
+        slip_ids.insert(id);
+      else if (condition.type == BoundaryType::wall)
         VectorTools::interpolate_boundary_values(mapping,
                                                  velocity_dofs,
                                                  id,
@@ -181,8 +187,6 @@ namespace riprap {
           VectorTools::interpolate_boundary_values(
             mapping, velocity_dofs, id, *inlet_velocity.at(id), velocity_constraints);
         }
-      else if (condition.type == BoundaryType::slip)
-        slip_ids.insert(id);
     if (!slip_ids.empty())
       VectorTools::compute_no_normal_flux_constraints(
         velocity_dofs, 0, slip_ids, velocity_constraints, mapping);
@@ -545,8 +549,9 @@ namespace riprap {
     FEFaceValues<dim> face_values(mapping,
                                   velocity_fe,
                                   face_quadrature,
-                                  update_values | update_normal_vectors |
-                                    update_JxW_values | update_quadrature_points);
+                                  update_values | update_gradients |
+                                    update_normal_vectors | update_JxW_values |
+                                    update_quadrature_points);
 
     const FEValuesExtractors::Vector velocities(0);
     const auto                       dofs_of = component_dofs(velocity_fe);
@@ -567,6 +572,7 @@ namespace riprap {
     constexpr unsigned int n_terms = 1 + dim;
     std::vector<double>    left(n_terms * n_base), right(n_terms * n_base);
     std::vector<double>    advection(n_base), penalty_left(n_base);
+    std::vector<double>    face_phi(n_base), normal_derivative(n_base);
     FullMatrix<double> symmetric_part(n_base, n_base), convective_part(n_base, n_base);
     std::vector<Tensor<1, dim>>             face_advecting(face_quadrature.size());
     typename FluidCoefficients<dim>::Values values, face_coefficients;
@@ -731,6 +737,48 @@ namespace riprap {
             for (unsigned int j = 0; j < n_base; ++j)
               scalar_matrix(i, j) =
                 symmetric_part(std::min(i, j), std::max(i, j)) + convective_part(i, j);
+
+          // Weak walls (Nitsche): -(mu d_n u, v) - (mu d_n v, u) + (C k^2 mu / h) (u, v)
+          // on each component; the normal one is constrained to zero as well.
+          if (weak_walls)
+            for (const auto f : cell->face_indices())
+              if (cell->at_boundary(f) &&
+                  mesh.boundaries.at(cell->face(f)->boundary_id()).type ==
+                    BoundaryType::wall)
+                {
+                  face_values.reinit(cell, f);
+                  coefficients->evaluate(cell,
+                                         face_points[f],
+                                         face_values.get_quadrature_points(),
+                                         time,
+                                         face_coefficients);
+                  const double normal_size = cell->extent_in_direction(
+                    GeometryInfo<dim>::unit_normal_direction[f]);
+                  const double degree = velocity_fe.degree;
+                  for (const unsigned int q : face_values.quadrature_point_indices())
+                    {
+                      const double mu =
+                        face_coefficients.viscosity[q] +
+                        face_coefficients.density[q] * artificial_viscosity;
+                      const double JxW = face_values.JxW(q);
+                      const double penalty =
+                        parameters.wall_penalty * degree * degree * mu / normal_size;
+                      const Tensor<1, dim> normal = face_values.normal_vector(q);
+                      for (unsigned int b = 0; b < n_base; ++b)
+                        {
+                          face_phi[b] = face_values.shape_value(dofs_of[b][0], q);
+                          normal_derivative[b] =
+                            face_values.shape_grad(dofs_of[b][0], q) * normal;
+                        }
+                      for (unsigned int b = 0; b < n_base; ++b)
+                        for (unsigned int j = 0; j < n_base; ++j)
+                          scalar_matrix(b, j) +=
+                            (penalty * face_phi[b] * face_phi[j] -
+                             mu * (normal_derivative[j] * face_phi[b] +
+                                   normal_derivative[b] * face_phi[j])) *
+                            JxW;
+                    }
+                }
 
           // Open boundaries: the prescribed pressure as a normal traction, and the
           // inflow part of the convective flux made dissipative (backflow stability).

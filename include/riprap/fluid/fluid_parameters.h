@@ -36,5 +36,13 @@ namespace riprap {
     std::optional<double> grad_div;
     std::optional<double> entropy_viscosity;
     double                entropy_residual = 1;
+    enum class NoSlipWalls
+    {
+      automatic, ///< chosen by the scene (see .cc)
+      strong,
+      weak
+    };
+    NoSlipWalls no_slip_walls = NoSlipWalls::automatic;
+    double      wall_penalty  = 2;
   };
 } // namespace riprap

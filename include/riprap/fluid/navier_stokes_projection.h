@@ -183,6 +183,9 @@ namespace riprap {
     mutable std::map<dealii::types::boundary_id, Vector>        boundary_markers;
     double grad_div_coefficient    = 0; ///< c of c rho h^2 (a0/dt) (div u, div v)
     double entropy_viscosity_limit = 0; ///< c_max of the entropy viscosity
+    /// Walls hold the tangential velocity by Nitsche's method, the normal one at the
+    /// nodes (doc/method.md, "Boundaries").
+    bool                                    weak_walls = false;
     FluidParameters::MomentumPreconditioner momentum_preconditioner_kind{};
     unsigned int                            steps_since_preconditioner_build      = 0;
     unsigned int                            iterations_after_preconditioner_build = 0;
