@@ -45,6 +45,12 @@ add_test(NAME io/signal_restart
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/io/check_signal_restart.sh $<TARGET_FILE:riprap>)
 set_tests_properties(io/signal_restart PROPERTIES LABELS quick ENVIRONMENT "${RIPRAP_TEST_ENV}")
 
+# A run whose stable step falls below 'min time step' stops with its reason.
+add_test(NAME core/diverged_run
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/core/check_diverged_run.sh $<TARGET_FILE:riprap>
+          ${CMAKE_SOURCE_DIR}/parameter_files/dam_break_2d.prm)
+set_tests_properties(core/diverged_run PROPERTIES LABELS quick ENVIRONMENT "${RIPRAP_TEST_ENV}")
+
 # Whole scenes whose end-of-run checks assert published or exact values.
 file(GLOB scene_files ${CMAKE_CURRENT_SOURCE_DIR}/scenes/*.prm)
 foreach(scene ${scene_files})

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace riprap {
   void TimeControl::declare_parameters(dealii::ParameterHandler &prm)
@@ -19,8 +20,11 @@ namespace riprap {
                       "1e-3",
                       Double(0),
                       "First step of an adaptive run [s], before any velocity is known.");
-    prm.declare_entry(
-      "min time step", "1e-10", Double(0), "Smallest step an adaptive run may take [s].");
+    prm.declare_entry("min time step",
+                      "1e-10",
+                      Double(0),
+                      "Smallest step an adaptive run may take [s]; a run whose limits "
+                      "ask for less has diverged and stops (exit code 4).");
     prm.declare_entry(
       "max time step", "1", Double(0), "Largest step an adaptive run may take [s].");
     prm.declare_entry(
@@ -62,16 +66,34 @@ namespace riprap {
     steps = 0;
   }
 
-  double TimeControl::next_step(const double cfl_rate) const
+  double TimeControl::next_step(const double cfl_rate, const double other_limit) const
   {
     double dt = fixed_step;
     if (dt == 0)
       {
-        dt = (steps == 0 || cfl_rate <= 0) ? initial_step : target_cfl / cfl_rate;
+        const double cfl_limit =
+          (steps == 0 || cfl_rate <= 0) ? initial_step : target_cfl / cfl_rate;
+        if (std::min(cfl_limit, other_limit) < min_step)
+          {
+            std::ostringstream message;
+            message
+              << "at t = " << time << " s "
+              << (cfl_limit <= other_limit
+                    ? "the CFL number"
+                    : "a limit of the model (phase Courant number, capillary waves)")
+              << " asks for a step of " << std::min(cfl_limit, other_limit)
+              << " s, below 'min time step' (" << min_step
+              << " s): the flow has diverged (a smaller 'max cfl' or the "
+                 "stabilisation of the momentum step may help)";
+            AssertThrow(false, dealii::ExcMessage(message.str()));
+          }
+        dt = std::min(cfl_limit, other_limit);
         if (steps > 0)
           dt = std::min(dt, max_growth * last_step);
         dt = std::clamp(dt, min_step, max_step);
       }
+    else
+      dt = std::min(dt, other_limit);
     // Land on the end time instead of overshooting it or leaving a sliver.
     const double remaining = end_time - time;
     if (dt >= remaining * (1 - 1e-12) || remaining - dt < 1e-3 * dt)

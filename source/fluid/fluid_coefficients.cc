@@ -5,6 +5,7 @@ namespace riprap {
   void FluidCoefficients<dim>::Values::resize(const unsigned int n_points)
   {
     density.resize(n_points);
+    previous_density.resize(n_points);
     viscosity.resize(n_points);
     body_force.resize(n_points);
     penalty.resize(n_points);

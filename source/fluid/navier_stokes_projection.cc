@@ -425,7 +425,7 @@ namespace riprap {
 
     // BDF coefficients a0 u^(n+1) + a1 u^n + a2 u^(n-1) for a step ratio omega.
     double a0 = 1, a1 = -1, a2 = 0, extrapolation = 0;
-    // With a varying density the step is first order (BDF1; doc/method.md).
+    // With a varying density the energy-consistent mass term above is first order.
     if (steps_taken > 0 && coefficients->uniform_density())
       {
         const double omega = dt / previous_dt;
@@ -583,13 +583,17 @@ namespace riprap {
       face_points.push_back(QProjector<dim>::project_to_face(
         ReferenceCells::get_hypercube<dim>(), face_quadrature, f));
 
-    const bool full_stress = !coefficients->uniform_viscosity();
+    const bool full_stress      = !coefficients->uniform_viscosity();
+    const bool variable_density = !coefficients->uniform_density();
     // What couples the velocity components, the transpose part of mu (grad u + grad
     // u^T) and the grad-div penalty, is lagged to u^n, so that the matrix holds no
     // coupling between components: a third of the entries of the coupled matrix, and
     // a cheaper preconditioner (doc/method.md, "Momentum step").
-    const bool                          grad_div        = grad_div_coefficient > 0;
-    const bool                          lagged_coupling = full_stress || grad_div;
+    // The convection: rho u*.grad u . v, or its skew-symmetric form where the density
+    // varies (below).
+    const double forward = variable_density ? 0.5 : 1, backward = 1 - forward;
+    const bool   grad_div        = grad_div_coefficient > 0;
+    const bool   lagged_coupling = full_stress || grad_div;
     std::array<FullMatrix<double>, dim> directional_penalty;
     for (auto &matrix : directional_penalty)
       matrix.reinit(grad_div ? n_base : 0, grad_div ? n_base : 0);
@@ -664,17 +668,19 @@ namespace riprap {
               const double mu_JxW =
                 (values.viscosity[q] + rho * artificial_viscosity) * JxW;
               const Tensor<1, dim> convection = rho * advecting[q] * JxW;
-              // rho (a0 u^(n+1) + ...) / dt + rho u*.grad u^(n+1) + rho/2 (div u*)
-              // u^(n+1) with the density of the new step, also where it varies: the
-              // advective form needs no derivative of the cell-wise density, so the water
-              // that floods a cell brings its momentum (doc/method.md, "Momentum with a
-              // density that moves").
+              // A varying density takes the form of Guermond & Quartapelle (2000): the
+              // mass (rho^n + rho^(n+1)) / 2 on u^(n+1) against rho^n on u^n, and the
+              // skew-symmetric convection rho/2 (u*.grad u . v - u*.grad v . u), so that
+              // a cell whose density grows does not gain kinetic energy from nowhere.
+              const double mass =
+                variable_density ? 0.5 * (rho + values.previous_density[q]) : rho;
               const double reaction =
-                (rho * mass_coefficient + 0.5 * rho * advecting_divergence[q] +
+                (mass * mass_coefficient +
+                 (variable_density ? 0 : 0.5 * rho * advecting_divergence[q]) +
                  values.penalty[q]) *
                 JxW;
               // reaction phi_i phi_j + mu grad phi_i . grad phi_j (symmetric), and
-              // phi_i (c . grad phi_j).
+              // phi_i (c . grad phi_j), which enters as forward P_ij - backward P_ji.
               for (unsigned int b = 0; b < n_base; ++b)
                 {
                   advection[b] = convection * grad_phi[b];
@@ -695,7 +701,7 @@ namespace riprap {
               // couple the components, D(u, v) = gamma dim sum_c (d_c u_c, d_c v_c):
               // D - g >= 0 (Cauchy-Schwarz) keeps the lag stable.
               const double gamma =
-                grad_div_coefficient * rho * mass_coefficient * h * h * JxW;
+                grad_div_coefficient * mass * mass_coefficient * h * h * JxW;
               if (grad_div)
                 for (unsigned int c = 0; c < dim; ++c)
                   {
@@ -709,8 +715,10 @@ namespace riprap {
                                        true);
                   }
 
+              const double history_density =
+                variable_density ? values.previous_density[q] : rho;
               const Tensor<1, dim> force =
-                (rho * history[q] + values.body_force[q] +
+                (history_density * history[q] + values.body_force[q] +
                  values.penalty[q] * values.penalty_velocity[q]) *
                 JxW;
               // Lagged: -(mu grad u^T, grad v) and (D - g)(u^n, v) per test component.
@@ -735,8 +743,9 @@ namespace riprap {
             }
           for (unsigned int i = 0; i < n_base; ++i)
             for (unsigned int j = 0; j < n_base; ++j)
-              scalar_matrix(i, j) =
-                symmetric_part(std::min(i, j), std::max(i, j)) + convective_part(i, j);
+              scalar_matrix(i, j) = symmetric_part(std::min(i, j), std::max(i, j)) +
+                                    forward * convective_part(i, j) -
+                                    backward * convective_part(j, i);
 
           // Weak walls (Nitsche): -(mu d_n u, v) - (mu d_n v, u) + (C k^2 mu / h) (u, v)
           // on each component; the normal one is constrained to zero as well.
@@ -811,9 +820,13 @@ namespace riprap {
                         const double phi_b = face_values.shape_value(dofs_of[b][0], q);
                         for (unsigned int c = 0; c < dim; ++c)
                           local_rhs(dofs_of[b][c]) -= pressure * normal[c] * phi_b * JxW;
+                        // The skew form's boundary term rho/2 (u*.n) adds to it.
+                        const double boundary_flux = variable_density
+                                                       ? 0.5 * rho * (inflow + flux)
+                                                       : 0.5 * rho * inflow;
                         for (unsigned int j = 0; j < n_base; ++j)
                           scalar_matrix(b, j) +=
-                            0.5 * rho * inflow * phi_b *
+                            boundary_flux * phi_b *
                             face_values.shape_value(dofs_of[j][0], q) * JxW;
                       }
                   }

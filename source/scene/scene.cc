@@ -574,16 +574,16 @@ namespace riprap {
     bool         steady         = false;
     while (!time_control.finished())
       {
-        Timer  step_timer;
-        double dt = time_control.next_step(flow->diagnostics().cfl_rate);
+        Timer step_timer;
+        // The phase moves first (with u^n), so that the momentum step sees the density
+        // and surface tension of t^(n+1).
         if (phase)
-          {
-            // The phase moves first (with u^n), so that the momentum step sees the
-            // density and surface tension of t^(n+1).
-            phase->prepare_fluxes(flow->velocity_dof_handler(), flow->velocity());
-            dt = std::min(dt, phase->max_step());
-            phase->advance(dt, time_control.current_time() + dt);
-          }
+          phase->prepare_fluxes(flow->velocity_dof_handler(), flow->velocity());
+        const double dt = time_control.next_step(
+          flow->diagnostics().cfl_rate,
+          phase ? phase->max_step() : std::numeric_limits<double>::max());
+        if (phase)
+          phase->advance(dt, time_control.current_time() + dt);
         statistics = flow->advance(time_control.current_time() + dt, dt);
         time_control.advance(dt);
         ++steps_this_run;

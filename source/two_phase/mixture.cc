@@ -27,6 +27,8 @@ namespace riprap {
     };
     const double rho =
       mix(phase_values.water, parameters.water_density, parameters.air_density);
+    const double previous_rho =
+      mix(phase_values.previous_water, parameters.water_density, parameters.air_density);
     const double mu =
       mix(phase_values.water, parameters.water_viscosity, parameters.air_viscosity);
     const dealii::Tensor<1, dim> buoyancy  = (rho - parameters.air_density) * gravity;
@@ -35,9 +37,10 @@ namespace riprap {
       body_force->set_time(time);
     for (unsigned int q = 0; q < n; ++q)
       {
-        values.density[q]    = rho;
-        values.viscosity[q]  = mu;
-        values.body_force[q] = buoyancy;
+        values.density[q]          = rho;
+        values.previous_density[q] = previous_rho;
+        values.viscosity[q]        = mu;
+        values.body_force[q]       = buoyancy;
         if (capillary)
           values.body_force[q] += parameters.surface_tension * phase_values.curvature[q] *
                                   phase_values.gradient[q];

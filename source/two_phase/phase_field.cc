@@ -43,7 +43,7 @@ namespace riprap {
     faces.reinit(cell_dofs, mapping);
     face_fluxes.reinit(faces, communicator);
     alpha.reinit(faces.partitioner);
-    step_start_alpha.reinit(faces.partitioner);
+    previous_alpha.reinit(faces.partitioner);
     flux.clear();
     flux_rate = 0;
 
@@ -140,6 +140,7 @@ namespace riprap {
           alpha.local_element(faces.index(cell)) = water / total;
         }
     alpha.update_ghost_values();
+    previous_alpha = alpha;
     update_derived_fields();
     current_diagnostics.water_inflow = 0;
     update_diagnostics();
@@ -214,12 +215,12 @@ namespace riprap {
     // Heun's method (SSP-RK2): each stage is bounded, so is their mean. On the
     // reversed vortex at 128^2 it lowered the shape error from 0.064 (one stage) to
     // 0.012 at the same Courant number.
-    step_start_alpha = alpha;
-    double inflow    = transport_stage(dt, centre_gradient);
+    previous_alpha = alpha;
+    double inflow  = transport_stage(dt, centre_gradient);
     inflow += transport_stage(dt, centre_gradient);
     for (unsigned int i = 0; i < n_owned; ++i)
       alpha.local_element(i) =
-        0.5 * (step_start_alpha.local_element(i) + alpha.local_element(i));
+        0.5 * (previous_alpha.local_element(i) + alpha.local_element(i));
     alpha.update_ghost_values();
     current_diagnostics.water_inflow += 0.5 * inflow;
     current_diagnostics.courant = dt * flux_rate;
@@ -373,7 +374,8 @@ namespace riprap {
     const auto         seen  = [trace](const double a) {
       return std::clamp((a - trace) / (1 - 2 * trace), 0.0, 1.0);
     };
-    values.water = seen(alpha.local_element(index));
+    values.water          = seen(alpha.local_element(index));
+    values.previous_water = seen(previous_alpha.local_element(index));
     if (phase_parameters.surface_tension == 0)
       {
         values.curvature.clear();
@@ -636,6 +638,7 @@ namespace riprap {
   void PhaseField<dim>::take_transferred_fraction()
   {
     alpha.update_ghost_values();
+    previous_alpha = alpha;
     transfer.reset();
     update_derived_fields();
     update_diagnostics();

@@ -2,6 +2,8 @@
 
 #include <riprap/core/parameter_file.h>
 
+#include <limits>
+
 namespace riprap {
   /**
    * Simulated time and the choice of the time step: a fixed step, or one adapted to a
@@ -17,9 +19,13 @@ namespace riprap {
 
     /**
      * The next step given the largest ratio |u| / h over the mesh (so that
-     * CFL = dt * cfl_rate). For a fixed step, the rate is only used for reporting.
+     * CFL = dt * cfl_rate) and the largest step other parts of the model allow
+     * (@p other_limit, e.g. the phase transport's). For a fixed step, the rate is
+     * only used for reporting. Throws when a limit asks for less than `min time
+     * step`: the run has diverged, and would otherwise creep on forever.
      */
-    double next_step(double cfl_rate) const;
+    double next_step(double cfl_rate,
+                     double other_limit = std::numeric_limits<double>::max()) const;
 
     /// Record a completed step of length @p dt.
     void advance(double dt);

@@ -32,6 +32,7 @@ namespace riprap {
       void resize(unsigned int n_points);
 
       std::vector<double>                 density;
+      std::vector<double>                 previous_density; ///< at the step's start
       std::vector<double>                 viscosity;
       std::vector<dealii::Tensor<1, dim>> body_force;
       std::vector<double>                 penalty;
@@ -57,7 +58,8 @@ namespace riprap {
       return true;
     }
 
-    /// Whether the density is the same everywhere and at all times.
+    /// Whether the density is the same everywhere and at all times (then
+    /// previous_density need not be filled).
     virtual bool uniform_density() const
     {
       return true;

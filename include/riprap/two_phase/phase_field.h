@@ -97,8 +97,9 @@ namespace riprap {
     struct PointValues
     {
       /// alpha_1: the cell's mean, with traces of less than 1e-6 of one phase in a
-      /// cell of the other taken as pure.
-      double water = 0;
+      /// cell of the other taken as pure; now and before the last step.
+      double water          = 0;
+      double previous_water = 0;
       /// At the points, with surface tension only (empty without).
       std::vector<double>                 curvature;
       std::vector<dealii::Tensor<1, dim>> gradient; ///< grad alpha_s, the CSF delta
@@ -196,7 +197,7 @@ namespace riprap {
     double                                 finest_cell = 0; ///< smallest vertex distance
     std::unique_ptr<dealii::Function<dim>> inflow_fraction;
 
-    CellVector  alpha, step_start_alpha;
+    CellVector  alpha, previous_alpha;
     NodalVector smoothed, diffused, curvature, level_set;       // ghosted
     NodalVector lumped_mass;                                    // owned
     dealii::TrilinosWrappers::SparseMatrix    smoothing_matrix; // M + eps^2 K
