@@ -667,17 +667,16 @@ namespace riprap {
               const double JxW = fe_values.JxW(q);
               const double mu_JxW =
                 (values.viscosity[q] + rho * artificial_viscosity) * JxW;
-
               // A varying density takes the form of Guermond & Quartapelle (2000): the
-              // mass (rho^n + rho^(n+1)) / 2 on u^(n+1) against rho^n on u^n, and the
-              // skew-symmetric convection rho/2 (u*.grad u . v - u*.grad v . u), so that
-              // a cell whose density grows does not gain kinetic energy from nowhere.
+              // mass rho_m = (rho^n + rho^(n+1)) / 2 on u^(n+1) against rho^n on u^n,
+              // and the skew-symmetric convection rho_m/2 (u*.grad u . v - u*.grad v .
+              // u), so that a cell whose density grows does not gain kinetic energy from
+              // nowhere. rho_m in the convection is the density the fluxes of alpha_1
+              // (Heun's two stages) carried: with rho^(n+1) the jump of rho that the
+              // skew form holds on faces sits one cell ahead of the water and pushes the
+              // air there (doc/method.md).
               const double mass =
                 variable_density ? 0.5 * (rho + values.previous_density[q]) : rho;
-              // The convection carries the step's mean density too, the one that the
-              // fluxes of alpha_1 (Heun's two stages) carried: with rho^(n+1) the jump
-              // of rho that the skew form holds on faces sits one cell ahead of the
-              // water, and pushes the air there (doc/method.md).
               const Tensor<1, dim> convection = mass * advecting[q] * JxW;
               const double         reaction =
                 (mass * mass_coefficient +
