@@ -76,15 +76,13 @@ namespace riprap {
         if (std::min(cfl_limit, other_limit) < min_step)
           {
             std::ostringstream message;
-            message
-              << "at t = " << time << " s "
-              << (cfl_limit <= other_limit
-                    ? "the CFL number"
-                    : "a limit of the model (phase Courant number, capillary waves)")
-              << " asks for a step of " << std::min(cfl_limit, other_limit)
-              << " s, below 'min time step' (" << min_step
-              << " s): the flow has diverged (a smaller 'max cfl' or the "
-                 "stabilisation of the momentum step may help)";
+            message << "at t = " << time << " s "
+                    << (cfl_limit <= other_limit ? "the CFL number"
+                                                 : "another limit of the model")
+                    << " asks for a step of " << std::min(cfl_limit, other_limit)
+                    << " s, below 'min time step' (" << min_step
+                    << " s): the flow has diverged (a smaller 'max cfl' or the "
+                       "stabilisation of the momentum step may help)";
             AssertThrow(false, dealii::ExcMessage(message.str()));
           }
         dt = std::min(cfl_limit, other_limit);

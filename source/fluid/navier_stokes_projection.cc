@@ -549,9 +549,9 @@ namespace riprap {
     FEFaceValues<dim> face_values(mapping,
                                   velocity_fe,
                                   face_quadrature,
-                                  update_values | update_gradients |
-                                    update_normal_vectors | update_JxW_values |
-                                    update_quadrature_points);
+                                  update_values | update_normal_vectors |
+                                    update_JxW_values | update_quadrature_points |
+                                    (weak_walls ? update_gradients : update_default));
 
     const FEValuesExtractors::Vector velocities(0);
     const auto                       dofs_of = component_dofs(velocity_fe);
