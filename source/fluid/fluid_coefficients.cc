@@ -6,6 +6,7 @@ namespace riprap {
   {
     density.resize(n_points);
     previous_density.resize(n_points);
+    density_gradient.resize(n_points);
     viscosity.resize(n_points);
     body_force.resize(n_points);
     penalty.resize(n_points);

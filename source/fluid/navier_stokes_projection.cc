@@ -592,8 +592,12 @@ namespace riprap {
     // The convection: rho u*.grad u . v, or its skew-symmetric form where the density
     // varies (below).
     const double forward = variable_density ? 0.5 : 1, backward = 1 - forward;
-    const bool   grad_div        = grad_div_coefficient > 0;
-    const bool   lagged_coupling = full_stress || grad_div;
+    // With a continuous density, the drag of the energy-consistent form is limited by
+    // the mass balance at the points (below).
+    const bool limited_drag = variable_density && coefficients->continuous_density();
+    std::vector<double>                 mass_residual(n_q);
+    const bool                          grad_div        = grad_div_coefficient > 0;
+    const bool                          lagged_coupling = full_stress || grad_div;
     std::array<FullMatrix<double>, dim> directional_penalty;
     for (auto &matrix : directional_penalty)
       matrix.reinit(grad_div ? n_base : 0, grad_div ? n_base : 0);
@@ -656,6 +660,30 @@ namespace riprap {
           local_rhs       = 0;
           for (auto &matrix : directional_penalty)
             matrix = 0;
+          // The mass balance R = (rho^(n+1) - rho^n) / dt + div(rho_m u*) at the points
+          // (the step is first order where the density varies: mass_coefficient =
+          // 1/dt). The energy-consistent form below holds a drag R/2 u^(n+1); without
+          // it, the advective form rho^n (u^(n+1) - u^n)/dt + rho_m u*.grad u^(n+1),
+          // the kinetic energy grows by (R |u^(n+1)|^2, 1)/2. The drag is kept, on
+          // the points where R > 0, in the share s that makes the cell's growth with
+          // u* in place of u^(n+1) no more than zero: (R - s max(R, 0), |u*|^2)_K <= 0.
+          double drag_share = 0;
+          if (limited_drag)
+            {
+              double growth = 0, decay = 0;
+              for (unsigned int q = 0; q < n_q; ++q)
+                {
+                  mass_residual[q] =
+                    (values.density[q] - values.previous_density[q]) * mass_coefficient +
+                    advecting[q] * values.density_gradient[q] +
+                    0.5 * (values.density[q] + values.previous_density[q]) *
+                      advecting_divergence[q];
+                  const double rate =
+                    mass_residual[q] * advecting[q].norm_square() * fe_values.JxW(q);
+                  (rate > 0 ? growth : decay) += std::abs(rate);
+                }
+              drag_share = growth > 0 ? std::max(0.0, 1 - decay / growth) : 0;
+            }
           for (unsigned int q = 0; q < n_q; ++q)
             {
               for (unsigned int b = 0; b < n_base; ++b)
@@ -672,15 +700,19 @@ namespace riprap {
               // and the skew-symmetric convection rho_m/2 (u*.grad u . v - u*.grad v .
               // u), so that a cell whose density grows does not gain kinetic energy from
               // nowhere. rho_m in the convection is the density the fluxes of alpha_1
-              // (Heun's two stages) carried: with rho^(n+1) the jump of rho that the
-              // skew form holds on faces sits one cell ahead of the water and pushes the
-              // air there (doc/method.md).
+              // (Heun's two stages) carried: with cell densities and rho^(n+1) the jump
+              // of rho that the skew form holds on faces sits one cell ahead of the
+              // water and pushes the air there. With a continuous density the drag of
+              // the form is limited as above (doc/method.md).
               const double mass =
                 variable_density ? 0.5 * (rho + values.previous_density[q]) : rho;
               const Tensor<1, dim> convection = mass * advecting[q] * JxW;
               const double         reaction =
                 (mass * mass_coefficient +
                  (variable_density ? 0 : 0.5 * rho * advecting_divergence[q]) +
+                 (limited_drag ? 0.5 * (drag_share * std::max(mass_residual[q], 0.0) -
+                                        mass_residual[q])
+                               : 0) +
                  values.penalty[q]) *
                 JxW;
               // reaction phi_i phi_j + mu grad phi_i . grad phi_j (symmetric), and

@@ -33,14 +33,25 @@ namespace riprap {
       mix(phase_values.water, parameters.water_viscosity, parameters.air_viscosity);
     const dealii::Tensor<1, dim> buoyancy  = (rho - parameters.air_density) * gravity;
     const bool                   capillary = !phase_values.curvature.empty();
+    const bool                   nodal     = !phase_values.nodal_water.empty();
     if (body_force)
       body_force->set_time(time);
     for (unsigned int q = 0; q < n; ++q)
       {
-        values.density[q]          = rho;
-        values.previous_density[q] = previous_rho;
-        values.viscosity[q]        = mu;
-        values.body_force[q]       = buoyancy;
+        values.density[q]          = nodal ? mix(phase_values.nodal_water[q],
+                                        parameters.water_density,
+                                        parameters.air_density)
+                                           : rho;
+        values.previous_density[q] = nodal ? mix(phase_values.previous_nodal_water[q],
+                                                 parameters.water_density,
+                                                 parameters.air_density)
+                                           : previous_rho;
+        if (nodal)
+          values.density_gradient[q] =
+            (parameters.water_density - parameters.air_density) *
+            phase_values.mean_nodal_gradient[q];
+        values.viscosity[q]  = mu;
+        values.body_force[q] = buoyancy;
         if (capillary)
           values.body_force[q] += parameters.surface_tension * phase_values.curvature[q] *
                                   phase_values.gradient[q];
@@ -61,6 +72,12 @@ namespace riprap {
   bool Mixture<dim>::uniform_viscosity() const
   {
     return parameters.water_viscosity == parameters.air_viscosity;
+  }
+
+  template <int dim>
+  bool Mixture<dim>::continuous_density() const
+  {
+    return parameters.nodal_momentum_density;
   }
 
   template <int dim>

@@ -54,6 +54,7 @@ namespace riprap {
     DoFTools::make_hanging_node_constraints(nodal_dofs, nodal_constraints);
     nodal_constraints.close();
     smoothed.reinit(nodal_owned, nodal_relevant, communicator);
+    previous_smoothed.reinit(nodal_owned, nodal_relevant, communicator);
     diffused.reinit(nodal_owned, nodal_relevant, communicator);
     curvature.reinit(nodal_owned, nodal_relevant, communicator);
     level_set.reinit(nodal_owned, nodal_relevant, communicator);
@@ -142,6 +143,7 @@ namespace riprap {
     alpha.update_ghost_values();
     previous_alpha = alpha;
     update_derived_fields();
+    previous_smoothed                = smoothed;
     current_diagnostics.water_inflow = 0;
     update_diagnostics();
     current_diagnostics.initial_volume = current_diagnostics.water_volume;
@@ -224,6 +226,7 @@ namespace riprap {
     alpha.update_ghost_values();
     current_diagnostics.water_inflow += 0.5 * inflow;
     current_diagnostics.courant = dt * flux_rate;
+    previous_smoothed           = smoothed;
     update_derived_fields();
     update_diagnostics();
   }
@@ -376,12 +379,21 @@ namespace riprap {
     };
     values.water          = seen(alpha.local_element(index));
     values.previous_water = seen(previous_alpha.local_element(index));
-    if (phase_parameters.surface_tension == 0)
+    const bool capillary  = phase_parameters.surface_tension > 0;
+    const bool nodal      = phase_parameters.nodal_momentum_density;
+    if (!capillary)
       {
         values.curvature.clear();
         values.gradient.clear();
-        return;
       }
+    if (!nodal)
+      {
+        values.nodal_water.clear();
+        values.previous_nodal_water.clear();
+        values.mean_nodal_gradient.clear();
+      }
+    if (!capillary && !nodal)
+      return;
 
     FEValues<dim> *evaluator = nullptr;
     for (auto &[quadrature, cached] : evaluators)
@@ -397,10 +409,32 @@ namespace riprap {
       }
     evaluator->reinit(typename DoFHandler<dim>::active_cell_iterator(
       &triangulation, cell->level(), cell->index(), &nodal_dofs));
-    values.curvature.resize(unit_points.size());
-    values.gradient.resize(unit_points.size());
-    evaluator->get_function_values(curvature, values.curvature);
-    evaluator->get_function_gradients(smoothed, values.gradient);
+    const unsigned int n = unit_points.size();
+    if (capillary)
+      {
+        values.curvature.resize(n);
+        values.gradient.resize(n);
+        evaluator->get_function_values(curvature, values.curvature);
+        evaluator->get_function_gradients(smoothed, values.gradient);
+      }
+    if (nodal)
+      {
+        values.nodal_water.resize(n);
+        values.previous_nodal_water.resize(n);
+        evaluator->get_function_values(smoothed, values.nodal_water);
+        evaluator->get_function_values(previous_smoothed, values.previous_nodal_water);
+        values.mean_nodal_gradient.resize(n);
+        previous_gradient.resize(n);
+        evaluator->get_function_gradients(smoothed, values.mean_nodal_gradient);
+        evaluator->get_function_gradients(previous_smoothed, previous_gradient);
+        for (unsigned int q = 0; q < n; ++q)
+          {
+            values.nodal_water[q]          = seen(values.nodal_water[q]);
+            values.previous_nodal_water[q] = seen(values.previous_nodal_water[q]);
+            values.mean_nodal_gradient[q] =
+              0.5 * (values.mean_nodal_gradient[q] + previous_gradient[q]);
+          }
+      }
   }
 
   template <int dim>
@@ -641,6 +675,7 @@ namespace riprap {
     previous_alpha = alpha;
     transfer.reset();
     update_derived_fields();
+    previous_smoothed = smoothed;
     update_diagnostics();
   }
 

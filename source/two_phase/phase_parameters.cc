@@ -83,6 +83,15 @@ namespace riprap {
                       "90",
                       Double(0, 180),
                       "Contact angle at walls [degrees], measured in the water.");
+    prm.declare_entry(
+      "momentum density",
+      "nodal",
+      Selection("nodal|cell"),
+      "The density of the momentum equation's mass and convection: 'nodal' from "
+      "alpha_s, the volume-weighted mean of alpha_1 over the cells around each node "
+      "(continuous; the drag of the energy-consistent form is then limited by the mass "
+      "balance at the points); 'cell' from the cell's alpha_1, with the "
+      "energy-consistent form whole. Gravity always takes the cell's alpha_1.");
   }
 
   void PhaseParameters::parse_parameters(const ParameterFile &file,
@@ -99,8 +108,9 @@ namespace riprap {
     max_courant     = prm.get_double("max courant");
     if (max_courant <= 0)
       file.fail("phases/max courant", "must be positive");
-    contact_angle   = prm.get_double("contact angle");
-    smoothing_cells = prm.get_double("interface smoothing");
+    contact_angle          = prm.get_double("contact angle");
+    smoothing_cells        = prm.get_double("interface smoothing");
+    nodal_momentum_density = prm.get("momentum density") == "nodal";
 
     inflow_water_fraction = prm.get("inflow water fraction");
     check_function(file, "phases/inflow water fraction", inflow_water_fraction, dim, 1);

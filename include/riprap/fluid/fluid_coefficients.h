@@ -31,8 +31,10 @@ namespace riprap {
     {
       void resize(unsigned int n_points);
 
-      std::vector<double>                 density;
-      std::vector<double>                 previous_density; ///< at the step's start
+      std::vector<double> density;
+      std::vector<double> previous_density; ///< at the step's start
+      /// grad (density + previous_density) / 2, where continuous_density() only.
+      std::vector<dealii::Tensor<1, dim>> density_gradient;
       std::vector<double>                 viscosity;
       std::vector<dealii::Tensor<1, dim>> body_force;
       std::vector<double>                 penalty;
@@ -63,6 +65,14 @@ namespace riprap {
     virtual bool uniform_density() const
     {
       return true;
+    }
+
+    /// Whether the density is continuous across cell faces (then density_gradient is
+    /// filled): the momentum step then balances the mass transport at the points
+    /// (doc/method.md, "Momentum with a density that moves").
+    virtual bool continuous_density() const
+    {
+      return false;
     }
 
     /// A lower bound of the density: the constant coefficient of the pressure

@@ -40,6 +40,7 @@ namespace riprap {
     double reference_density() const override;
     bool   uniform_viscosity() const override;
     bool   uniform_density() const override;
+    bool   continuous_density() const override;
 
   private:
     const PhaseField<dim>                        &phase;

@@ -103,6 +103,12 @@ namespace riprap {
       /// At the points, with surface tension only (empty without).
       std::vector<double>                 curvature;
       std::vector<dealii::Tensor<1, dim>> gradient; ///< grad alpha_s, the CSF delta
+      /// alpha_s at the points, now and before the last step, traces cut as above,
+      /// and the gradient of their mean; only with
+      /// PhaseParameters::nodal_momentum_density (empty without).
+      std::vector<double>                 nodal_water;
+      std::vector<double>                 previous_nodal_water;
+      std::vector<dealii::Tensor<1, dim>> mean_nodal_gradient;
     };
 
     /**
@@ -198,8 +204,9 @@ namespace riprap {
     std::unique_ptr<dealii::Function<dim>> inflow_fraction;
 
     CellVector  alpha, previous_alpha;
-    NodalVector smoothed, diffused, curvature, level_set;       // ghosted
-    NodalVector lumped_mass;                                    // owned
+    NodalVector smoothed, diffused, curvature, level_set; // ghosted
+    NodalVector previous_smoothed;                        // before the step, ghosted
+    NodalVector lumped_mass;                              // owned
     dealii::TrilinosWrappers::SparseMatrix    smoothing_matrix; // M + eps^2 K
     dealii::TrilinosWrappers::PreconditionAMG smoothing_preconditioner;
     double                                    smoothing_length = 0; // eps
@@ -208,7 +215,8 @@ namespace riprap {
 
     mutable std::vector<
       std::pair<dealii::Quadrature<dim>, std::unique_ptr<dealii::FEValues<dim>>>>
-      evaluators;
+                                                evaluators;
+    mutable std::vector<dealii::Tensor<1, dim>> previous_gradient; // point_values()
 
     std::unique_ptr<dealii::parallel::distributed::SolutionTransfer<dim, CellVector>>
       transfer;

@@ -43,6 +43,9 @@ namespace riprap {
     double                   max_courant           = 0.5;
     double                   smoothing_cells       = 2;
     double                   contact_angle = 90; ///< degrees, measured in the water
+    /// The momentum's mass and convection take the density from alpha_s (continuous)
+    /// rather than from the cell's alpha_1; gravity always from alpha_1.
+    bool nodal_momentum_density = true;
   };
 
   /// Whether a point lies in the initial water.
