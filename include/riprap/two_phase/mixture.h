@@ -15,6 +15,10 @@ namespace riprap {
    * with alpha the cell's water fraction (PhaseField::point_values()), and the body
    * force
    *   (rho - rho_2) g + sigma kappa grad alpha_s  [+ a given force].
+   * The density of the momentum's mass and convection is, with `momentum density =
+   * nodal`, the same mixture of alpha_s, continuous across faces, so that its change
+   * over a step and its transport by the velocity meet at the same points
+   * (continuous_density(); doc/method.md).
    * Gravity enters with the air's hydrostatic part removed, so the pressure solved for
    * is p_rgh = p - rho_2 g.x: a constant reference density instead of the paper's
    * mixture density in Eq. 6 keeps p_rgh continuous, which a continuous pressure
