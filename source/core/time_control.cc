@@ -73,19 +73,20 @@ namespace riprap {
       {
         const double cfl_limit =
           (steps == 0 || cfl_rate <= 0) ? initial_step : target_cfl / cfl_rate;
-        if (std::min(cfl_limit, other_limit) < min_step)
+        const double limit = std::min(cfl_limit, other_limit);
+        if (limit < min_step)
           {
             std::ostringstream message;
             message << "at t = " << time << " s "
                     << (cfl_limit <= other_limit ? "the CFL number"
                                                  : "another limit of the model")
-                    << " asks for a step of " << std::min(cfl_limit, other_limit)
-                    << " s, below 'min time step' (" << min_step
+                    << " asks for a step of " << limit << " s, below 'min time step' ("
+                    << min_step
                     << " s): the flow has diverged (a smaller 'max cfl' or the "
                        "stabilisation of the momentum step may help)";
             AssertThrow(false, dealii::ExcMessage(message.str()));
           }
-        dt = std::min(cfl_limit, other_limit);
+        dt = limit;
         if (steps > 0)
           dt = std::min(dt, max_growth * last_step);
         dt = std::clamp(dt, min_step, max_step);

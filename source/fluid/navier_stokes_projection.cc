@@ -667,6 +667,9 @@ namespace riprap {
           // the kinetic energy grows by (R |u^(n+1)|^2, 1)/2. The drag is kept, on
           // the points where R > 0, in the share s that makes the cell's growth with
           // u* in place of u^(n+1) no more than zero: (R - s max(R, 0), |u*|^2)_K <= 0.
+          // It is assembled as the skew form plus (s max(R, 0) - R)/2 rather than as the
+          // advective form itself, so that the energy balance holds at the quadrature
+          // points exactly, as the sums above see it.
           double drag_share = 0;
           if (limited_drag)
             {

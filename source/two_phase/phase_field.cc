@@ -141,9 +141,7 @@ namespace riprap {
           alpha.local_element(faces.index(cell)) = water / total;
         }
     alpha.update_ghost_values();
-    previous_alpha = alpha;
-    update_derived_fields();
-    previous_smoothed                = smoothed;
+    start_without_history();
     current_diagnostics.water_inflow = 0;
     update_diagnostics();
     current_diagnostics.initial_volume = current_diagnostics.water_volume;
@@ -425,7 +423,10 @@ namespace riprap {
         evaluator->get_function_values(previous_smoothed, values.previous_nodal_water);
         values.mean_nodal_gradient.resize(n);
         previous_gradient.resize(n);
-        evaluator->get_function_gradients(smoothed, values.mean_nodal_gradient);
+        if (capillary)
+          values.mean_nodal_gradient = values.gradient;
+        else
+          evaluator->get_function_gradients(smoothed, values.mean_nodal_gradient);
         evaluator->get_function_gradients(previous_smoothed, previous_gradient);
         for (unsigned int q = 0; q < n; ++q)
           {
@@ -672,11 +673,17 @@ namespace riprap {
   void PhaseField<dim>::take_transferred_fraction()
   {
     alpha.update_ghost_values();
-    previous_alpha = alpha;
     transfer.reset();
+    start_without_history();
+    update_diagnostics();
+  }
+
+  template <int dim>
+  void PhaseField<dim>::start_without_history()
+  {
+    previous_alpha = alpha;
     update_derived_fields();
     previous_smoothed = smoothed;
-    update_diagnostics();
   }
 
   template <int dim>

@@ -5,9 +5,7 @@
 set -u
 riprap="$1"
 scene="$2"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-cd "$work"
+source "$(dirname "$0")/../enter_scratch_dir.sh"
 sed -e 's/set initial time step = .*/set initial time step = 2.5e-3\n  set min time step = 2e-3/' \
     -e 's/set every = 0.01/set every = 0/' "$scene" > scene.prm
 message="$("$riprap" scene.prm 2>&1 >/dev/null)"

@@ -6,9 +6,7 @@ set -u
 riprap="$1"
 folder="$2"
 failures=0
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-cd "$work"
+source "$(dirname "$0")/../enter_scratch_dir.sh"
 for input in "$folder"/bad_*.prm; do
   expected="$(head -n 1 "$input" | sed -n 's/^# expect: //p')"
   # Messages name the file as given; give it relative to the folder.

@@ -5,9 +5,7 @@
 set -u
 riprap="$1"
 scene="$2"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-cd "$work"
+source "$(dirname "$0")/../enter_scratch_dir.sh"
 # The shared falling-rocks scene, with this test's restart and output settings added.
 sed 's|^  set end time = 0.2$|  set end time = 0.2\n  set resume = RESUME\n  set interrupt after steps = INTERRUPT|' \
   "$scene" > scene.prm

@@ -4,9 +4,7 @@
 # iteration counts aside, values to 1e-8) as a run that was never interrupted.
 set -u
 riprap="$1"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-cd "$work"
+source "$(dirname "$0")/../enter_scratch_dir.sh"
 cat > scene.prm <<'PRM'
 set dimension = 2
 subsection simulation

@@ -178,6 +178,9 @@ namespace riprap {
     double transport_stage(double                                     dt,
                            const std::vector<dealii::Tensor<1, dim>> &centre_gradient);
     void   update_derived_fields();
+    /// The derived fields of alpha as it is, with no step behind it: the fields
+    /// "before the last step" equal the present ones (new water, new mesh).
+    void start_without_history();
     /// After a transfer into alpha: ghosts, derived fields, diagnostics.
     void take_transferred_fraction();
     void update_diagnostics();
