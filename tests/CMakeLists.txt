@@ -45,6 +45,13 @@ add_test(NAME io/signal_restart
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/io/check_signal_restart.sh $<TARGET_FILE:riprap>)
 set_tests_properties(io/signal_restart PROPERTIES LABELS quick ENVIRONMENT "${RIPRAP_TEST_ENV}")
 
+# The momentum operator without a matrix agrees with the assembled one.
+add_test(NAME fluid/matrix_free_momentum
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fluid/check_matrix_free_momentum.sh
+          $<TARGET_FILE:riprap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/dam_break_band_3d.prm)
+set_tests_properties(fluid/matrix_free_momentum PROPERTIES LABELS quick
+  ENVIRONMENT "${RIPRAP_TEST_ENV}")
+
 # A run whose stable step falls below 'min time step' stops with its reason.
 add_test(NAME core/diverged_run
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/core/check_diverged_run.sh $<TARGET_FILE:riprap>

@@ -53,10 +53,12 @@ namespace riprap {
     prm.declare_entry(
       "momentum preconditioner",
       "auto",
-      Selection("auto|amg|ilu|jacobi"),
+      Selection("auto|amg|ilu|jacobi|matrix-free"),
       "Preconditioner of GMRES for the momentum step: Trilinos ML AMG, ILU(0) or "
-      "Jacobi; 'auto': Jacobi where the density varies (the mass term dominates the "
-      "matrix at the steps the free surface allows), AMG otherwise.");
+      "Jacobi of the assembled matrix, or 'matrix-free': Jacobi, with the operator "
+      "applied cell by cell by sum factorisation and no matrix built; 'auto': "
+      "matrix-free where the density varies (the mass term dominates the operator at "
+      "the steps the free surface allows), AMG otherwise.");
     prm.declare_entry(
       "grad-div penalty",
       "auto",
@@ -157,7 +159,9 @@ namespace riprap {
     momentum_preconditioner = preconditioner == "auto" ? MomentumPreconditioner::automatic
                               : preconditioner == "amg" ? MomentumPreconditioner::amg
                               : preconditioner == "ilu" ? MomentumPreconditioner::ilu
-                                                        : MomentumPreconditioner::jacobi;
+                              : preconditioner == "jacobi"
+                                ? MomentumPreconditioner::jacobi
+                                : MomentumPreconditioner::matrix_free;
     momentum_rebuild        = prm.get_integer("momentum preconditioner rebuild");
     grad_div                = automatic_or_number(file, "fluid/grad-div penalty");
     entropy_viscosity       = automatic_or_number(file, "fluid/entropy viscosity");

@@ -1,4 +1,5 @@
 #include <riprap/core/function_input.h>
+#include <riprap/fluid/momentum_operator.h>
 #include <riprap/fluid/navier_stokes_projection.h>
 
 #include <deal.II/base/qprojector.h>
@@ -7,6 +8,7 @@
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/grid/grid_tools.h>
+#include <deal.II/lac/diagonal_matrix.h>
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
@@ -146,6 +148,9 @@ namespace riprap {
   }
 
   template <int dim>
+  NavierStokesProjection<dim>::~NavierStokesProjection() = default;
+
+  template <int dim>
   void NavierStokesProjection<dim>::set_coefficients(
     std::shared_ptr<const FluidCoefficients<dim>> new_coefficients)
   {
@@ -160,7 +165,7 @@ namespace riprap {
     using Choice                 = FluidParameters::MomentumPreconditioner;
     momentum_preconditioner_kind = parameters.momentum_preconditioner != Choice::automatic
                                      ? parameters.momentum_preconditioner
-                                     : (varying ? Choice::jacobi : Choice::amg);
+                                     : (varying ? Choice::matrix_free : Choice::amg);
   }
 
   template <int dim>
@@ -258,22 +263,41 @@ namespace riprap {
     increment_constraints.close();
 
     const unsigned int rank = Utilities::MPI::this_mpi_process(communicator);
-    {
-      // The components never couple in the matrix: what couples them is explicit
-      // (assemble_momentum()).
-      Table<2, DoFTools::Coupling> coupling(dim, dim);
-      for (unsigned int c = 0; c < dim; ++c)
-        for (unsigned int d = 0; d < dim; ++d)
-          coupling[c][d] = c == d ? DoFTools::always : DoFTools::none;
-      TrilinosWrappers::SparsityPattern pattern(
-        velocity_owned, velocity_owned, velocity_relevant, communicator);
-      DoFTools::make_sparsity_pattern(
-        velocity_dofs, coupling, pattern, velocity_constraints, false, rank);
-      pattern.compress();
-      momentum_matrix.reinit(pattern);
-      momentum_preconditioner.reset();
-      boundary_markers.clear();
-    }
+    momentum_preconditioner.reset();
+    boundary_markers.clear();
+    if (momentum_preconditioner_kind ==
+        FluidParameters::MomentumPreconditioner::matrix_free)
+      {
+        std::set<types::boundary_id> face_term_ids;
+        for (const auto &[id, condition] : mesh.boundaries)
+          if (condition.type == BoundaryType::open ||
+              (condition.type == BoundaryType::wall && weak_walls))
+            face_term_ids.insert(id);
+        if (!momentum_operator)
+          momentum_operator = std::make_unique<MomentumOperator<dim>>();
+        momentum_operator->reinit(mapping,
+                                  velocity_dofs,
+                                  velocity_constraints,
+                                  velocity_fe.degree + 1,
+                                  face_term_ids);
+        momentum_matrix.clear();
+        momentum_diagonal.reinit(velocity_owned, communicator);
+      }
+    else
+      {
+        // The components never couple in the matrix: what couples them is explicit
+        // (assemble_momentum()).
+        Table<2, DoFTools::Coupling> coupling(dim, dim);
+        for (unsigned int c = 0; c < dim; ++c)
+          for (unsigned int d = 0; d < dim; ++d)
+            coupling[c][d] = c == d ? DoFTools::always : DoFTools::none;
+        TrilinosWrappers::SparsityPattern pattern(
+          velocity_owned, velocity_owned, velocity_relevant, communicator);
+        DoFTools::make_sparsity_pattern(
+          velocity_dofs, coupling, pattern, velocity_constraints, false, rank);
+        pattern.compress();
+        momentum_matrix.reinit(pattern);
+      }
     const auto make_pressure_matrix = [&](const AffineConstraints<double> &constraints,
                                           TrilinosWrappers::SparseMatrix  &matrix) {
       TrilinosWrappers::SparsityPattern pattern(
@@ -602,6 +626,20 @@ namespace riprap {
     for (auto &matrix : directional_penalty)
       matrix.reinit(grad_div ? n_base : 0, grad_div ? n_base : 0);
 
+    // Without a matrix, the coefficients at the points go to momentum_operator, and
+    // the cell's diagonal to momentum_diagonal.
+    const bool without_matrix = momentum_preconditioner_kind ==
+                                FluidParameters::MomentumPreconditioner::matrix_free;
+    std::vector<double> point_reaction(n_q), point_viscosity(n_q), point_grad_div(n_q);
+    std::vector<Tensor<1, dim>> point_convection(n_q);
+    std::vector<double>         face_penalty(face_quadrature.size()),
+      face_viscosity(face_quadrature.size());
+    std::vector<double>                  base_diagonal(n_base);
+    std::array<std::vector<double>, dim> directional_diagonal;
+    for (auto &diagonal : directional_diagonal)
+      diagonal.resize(n_base);
+    dealii::Vector<double> local_diagonal(n_dofs);
+
     // Entropy viscosity (Guermond, Pasquetti & Popov 2011) from the residual of the
     // kinetic energy equation dE/dt + u.grad E, E = |u|^2/2, over the last step: large
     // where the flow is under-resolved, of the order of the truncation error elsewhere.
@@ -632,8 +670,14 @@ namespace riprap {
                         residual / energy_scale);
     };
 
-    momentum_matrix = 0;
-    momentum_rhs    = 0;
+    if (without_matrix)
+      {
+        momentum_operator->set_convection_split(forward);
+        momentum_diagonal = 0;
+      }
+    else
+      momentum_matrix = 0;
+    momentum_rhs = 0;
     for (const auto &cell : velocity_dofs.active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -660,6 +704,9 @@ namespace riprap {
           local_rhs       = 0;
           for (auto &matrix : directional_penalty)
             matrix = 0;
+          std::fill(base_diagonal.begin(), base_diagonal.end(), 0.0);
+          for (auto &diagonal : directional_diagonal)
+            std::fill(diagonal.begin(), diagonal.end(), 0.0);
           // The mass balance R = (rho^(n+1) - rho^n) / dt + div(rho_m u*) at the points
           // (the step is first order where the density varies: mass_coefficient =
           // 1/dt). The energy-consistent form below holds a drag R/2 u^(n+1); without
@@ -694,10 +741,10 @@ namespace riprap {
                   phi[b]      = fe_values.shape_value(dofs_of[b][0], q);
                   grad_phi[b] = fe_values.shape_grad(dofs_of[b][0], q);
                 }
-              const double rho = values.density[q];
-              const double JxW = fe_values.JxW(q);
-              const double mu_JxW =
-                (values.viscosity[q] + rho * artificial_viscosity) * JxW;
+              const double rho    = values.density[q];
+              const double JxW    = fe_values.JxW(q);
+              const double mu     = values.viscosity[q] + rho * artificial_viscosity;
+              const double mu_JxW = mu * JxW;
               // A varying density takes the form of Guermond & Quartapelle (2000): the
               // mass rho_m = (rho^n + rho^(n+1)) / 2 on u^(n+1) against rho^n on u^n,
               // and the skew-symmetric convection rho_m/2 (u*.grad u . v - u*.grad v .
@@ -709,50 +756,80 @@ namespace riprap {
               // the form is limited as above (doc/method.md).
               const double mass =
                 variable_density ? 0.5 * (rho + values.previous_density[q]) : rho;
-              const Tensor<1, dim> convection = mass * advecting[q] * JxW;
-              const double         reaction =
-                (mass * mass_coefficient +
-                 (variable_density ? 0 : 0.5 * rho * advecting_divergence[q]) +
-                 (limited_drag ? 0.5 * (drag_share * std::max(mass_residual[q], 0.0) -
-                                        mass_residual[q])
-                               : 0) +
-                 values.penalty[q]) *
-                JxW;
-              // reaction phi_i phi_j + mu grad phi_i . grad phi_j (symmetric), and
-              // phi_i (c . grad phi_j), which enters as forward P_ij - backward P_ji.
-              for (unsigned int b = 0; b < n_base; ++b)
-                {
-                  advection[b] = convection * grad_phi[b];
-                  left[b]      = reaction * phi[b];
-                  right[b]     = phi[b];
-                  for (unsigned int d = 0; d < dim; ++d)
-                    {
-                      left[(1 + d) * n_base + b]  = mu_JxW * grad_phi[b][d];
-                      right[(1 + d) * n_base + b] = grad_phi[b][d];
-                    }
-                }
-              add_outer_products(
-                n_base, n_terms, left.data(), right.data(), &symmetric_part(0, 0), true);
-              add_outer_products(
-                n_base, 1, phi.data(), advection.data(), &convective_part(0, 0), false);
+              const Tensor<1, dim> transport  = mass * advecting[q];
+              const Tensor<1, dim> convection = transport * JxW;
+              const double         reaction_density =
+                mass * mass_coefficient +
+                (variable_density ? 0 : 0.5 * rho * advecting_divergence[q]) +
+                (limited_drag ? 0.5 * (drag_share * std::max(mass_residual[q], 0.0) -
+                                       mass_residual[q])
+                              : 0) +
+                values.penalty[q];
+              const double reaction = reaction_density * JxW;
               // The grad-div penalty g(u, v) = gamma (div u, div v), gamma = c rho h^2
               // a0/dt, as D(u^(n+1), v) - (D - g)(u^n, v) with the part that does not
               // couple the components, D(u, v) = gamma dim sum_c (d_c u_c, d_c v_c):
               // D - g >= 0 (Cauchy-Schwarz) keeps the lag stable.
-              const double gamma =
-                grad_div_coefficient * mass * mass_coefficient * h * h * JxW;
-              if (grad_div)
-                for (unsigned int c = 0; c < dim; ++c)
-                  {
-                    for (unsigned int b = 0; b < n_base; ++b)
-                      penalty_left[b] = gamma * dim * grad_phi[b][c];
-                    add_outer_products(n_base,
-                                       1,
-                                       penalty_left.data(),
-                                       &right[(1 + c) * n_base],
-                                       &directional_penalty[c](0, 0),
-                                       true);
-                  }
+              const double gamma_density =
+                grad_div_coefficient * mass * mass_coefficient * h * h;
+              const double gamma = gamma_density * JxW;
+              if (without_matrix)
+                {
+                  point_reaction[q]   = reaction_density;
+                  point_viscosity[q]  = mu;
+                  point_convection[q] = transport;
+                  point_grad_div[q]   = gamma_density * dim;
+                  for (unsigned int b = 0; b < n_base; ++b)
+                    {
+                      base_diagonal[b] +=
+                        reaction * phi[b] * phi[b] + mu_JxW * grad_phi[b].norm_square() +
+                        (forward - backward) * phi[b] * (convection * grad_phi[b]);
+                      if (grad_div)
+                        for (unsigned int c = 0; c < dim; ++c)
+                          directional_diagonal[c][b] +=
+                            gamma * dim * grad_phi[b][c] * grad_phi[b][c];
+                    }
+                }
+              else
+                {
+                  // reaction phi_i phi_j + mu grad phi_i . grad phi_j (symmetric), and
+                  // phi_i (c . grad phi_j), which enters as forward P_ij - backward P_ji.
+                  for (unsigned int b = 0; b < n_base; ++b)
+                    {
+                      advection[b] = convection * grad_phi[b];
+                      left[b]      = reaction * phi[b];
+                      right[b]     = phi[b];
+                      for (unsigned int d = 0; d < dim; ++d)
+                        {
+                          left[(1 + d) * n_base + b]  = mu_JxW * grad_phi[b][d];
+                          right[(1 + d) * n_base + b] = grad_phi[b][d];
+                        }
+                    }
+                  add_outer_products(n_base,
+                                     n_terms,
+                                     left.data(),
+                                     right.data(),
+                                     &symmetric_part(0, 0),
+                                     true);
+                  add_outer_products(n_base,
+                                     1,
+                                     phi.data(),
+                                     advection.data(),
+                                     &convective_part(0, 0),
+                                     false);
+                  if (grad_div)
+                    for (unsigned int c = 0; c < dim; ++c)
+                      {
+                        for (unsigned int b = 0; b < n_base; ++b)
+                          penalty_left[b] = gamma * dim * grad_phi[b][c];
+                        add_outer_products(n_base,
+                                           1,
+                                           penalty_left.data(),
+                                           &right[(1 + c) * n_base],
+                                           &directional_penalty[c](0, 0),
+                                           true);
+                      }
+                }
 
               const double history_density =
                 variable_density ? values.previous_density[q] : rho;
@@ -780,11 +857,12 @@ namespace riprap {
                                                 traction[c];
                 }
             }
-          for (unsigned int i = 0; i < n_base; ++i)
-            for (unsigned int j = 0; j < n_base; ++j)
-              scalar_matrix(i, j) = symmetric_part(std::min(i, j), std::max(i, j)) +
-                                    forward * convective_part(i, j) -
-                                    backward * convective_part(j, i);
+          if (!without_matrix)
+            for (unsigned int i = 0; i < n_base; ++i)
+              for (unsigned int j = 0; j < n_base; ++j)
+                scalar_matrix(i, j) = symmetric_part(std::min(i, j), std::max(i, j)) +
+                                      forward * convective_part(i, j) -
+                                      backward * convective_part(j, i);
 
           // Weak walls (Nitsche): -(mu d_n u, v) - (mu d_n v, u) + (C k^2 mu / h) (u, v)
           // on each component; the normal one is constrained to zero as well.
@@ -818,14 +896,27 @@ namespace riprap {
                           normal_derivative[b] =
                             face_values.shape_grad(dofs_of[b][0], q) * normal;
                         }
-                      for (unsigned int b = 0; b < n_base; ++b)
-                        for (unsigned int j = 0; j < n_base; ++j)
-                          scalar_matrix(b, j) +=
-                            (penalty * face_phi[b] * face_phi[j] -
-                             mu * (normal_derivative[j] * face_phi[b] +
-                                   normal_derivative[b] * face_phi[j])) *
-                            JxW;
+                      if (without_matrix)
+                        {
+                          face_penalty[q]   = penalty;
+                          face_viscosity[q] = mu;
+                          for (unsigned int b = 0; b < n_base; ++b)
+                            base_diagonal[b] +=
+                              (penalty * face_phi[b] - 2 * mu * normal_derivative[b]) *
+                              face_phi[b] * JxW;
+                        }
+                      else
+                        for (unsigned int b = 0; b < n_base; ++b)
+                          for (unsigned int j = 0; j < n_base; ++j)
+                            scalar_matrix(b, j) +=
+                              (penalty * face_phi[b] * face_phi[j] -
+                               mu * (normal_derivative[j] * face_phi[b] +
+                                     normal_derivative[b] * face_phi[j])) *
+                              JxW;
                     }
+                  if (without_matrix)
+                    momentum_operator->set_face(
+                      cell, f, face_penalty.data(), face_viscosity.data());
                 }
 
           // Open boundaries: the prescribed pressure as a normal traction, and the
@@ -854,22 +945,48 @@ namespace riprap {
                       condition.total_pressure -
                       (flux < 0 ? 0.5 * rho * face_advecting[q].norm_square() : 0.0);
                     const double JxW = face_values.JxW(q);
+                    // The skew form's boundary term rho/2 (u*.n) adds to it.
+                    const double boundary_flux =
+                      variable_density ? 0.5 * rho * (inflow + flux) : 0.5 * rho * inflow;
+                    face_penalty[q]   = boundary_flux;
+                    face_viscosity[q] = 0;
                     for (unsigned int b = 0; b < n_base; ++b)
                       {
                         const double phi_b = face_values.shape_value(dofs_of[b][0], q);
                         for (unsigned int c = 0; c < dim; ++c)
                           local_rhs(dofs_of[b][c]) -= pressure * normal[c] * phi_b * JxW;
-                        // The skew form's boundary term rho/2 (u*.n) adds to it.
-                        const double boundary_flux = variable_density
-                                                       ? 0.5 * rho * (inflow + flux)
-                                                       : 0.5 * rho * inflow;
-                        for (unsigned int j = 0; j < n_base; ++j)
-                          scalar_matrix(b, j) +=
-                            boundary_flux * phi_b *
-                            face_values.shape_value(dofs_of[j][0], q) * JxW;
+                        if (without_matrix)
+                          base_diagonal[b] += boundary_flux * phi_b * phi_b * JxW;
+                        else
+                          for (unsigned int j = 0; j < n_base; ++j)
+                            scalar_matrix(b, j) +=
+                              boundary_flux * phi_b *
+                              face_values.shape_value(dofs_of[j][0], q) * JxW;
                       }
                   }
+                if (without_matrix)
+                  momentum_operator->set_face(
+                    cell, f, face_penalty.data(), face_viscosity.data());
               }
+
+          cell->get_dof_indices(dof_indices);
+          if (without_matrix)
+            {
+              momentum_operator->set_cell(cell,
+                                          point_reaction.data(),
+                                          point_viscosity.data(),
+                                          point_convection.data(),
+                                          point_grad_div.data());
+              for (unsigned int b = 0; b < n_base; ++b)
+                for (unsigned int c = 0; c < dim; ++c)
+                  local_diagonal(dofs_of[b][c]) =
+                    base_diagonal[b] + (grad_div ? directional_diagonal[c][b] : 0.0);
+              velocity_constraints.distribute_local_to_global(
+                local_rhs, dof_indices, momentum_rhs);
+              velocity_constraints.distribute_local_to_global(
+                local_diagonal, dof_indices, momentum_diagonal);
+              continue;
+            }
 
           local_matrix = 0;
           for (unsigned int i = 0; i < n_base; ++i)
@@ -879,11 +996,13 @@ namespace riprap {
                   scalar_matrix(i, j) +
                   (grad_div ? directional_penalty[c](std::min(i, j), std::max(i, j))
                             : 0.0);
-          cell->get_dof_indices(dof_indices);
           velocity_constraints.distribute_local_to_global(
             local_matrix, local_rhs, dof_indices, momentum_matrix, momentum_rhs);
         }
-    momentum_matrix.compress(VectorOperation::add);
+    if (without_matrix)
+      momentum_diagonal.compress(VectorOperation::add);
+    else
+      momentum_matrix.compress(VectorOperation::add);
     momentum_rhs.compress(VectorOperation::add);
   }
 
@@ -930,6 +1049,8 @@ namespace riprap {
   template <int dim>
   unsigned int NavierStokesProjection<dim>::solve_momentum(const double mass_coefficient)
   {
+    if (momentum_operator)
+      return solve_momentum_without_matrix();
     velocity_new = initial_guess;
     velocity_constraints.set_zero(velocity_new);
     const double tolerance = parameters.linear_tolerance * momentum_rhs.l2_norm();
@@ -974,6 +1095,49 @@ namespace riprap {
     last_momentum_iterations = control.last_step();
     iterations_after_preconditioner_build =
       std::min(iterations_after_preconditioner_build, control.last_step());
+    velocity_constraints.distribute(velocity_new);
+    return control.last_step();
+  }
+
+  template <int dim>
+  unsigned int NavierStokesProjection<dim>::solve_momentum_without_matrix()
+  {
+    using OperatorVector = typename MomentumOperator<dim>::Vector;
+    // The operator's vectors and the Trilinos ones hold the same owned DoFs in the
+    // same order.
+    const auto to_operator = [&](const Vector &from, OperatorVector &to) {
+      momentum_operator->initialize_dof_vector(to);
+      AssertDimension(from.locally_owned_size(), to.locally_owned_size());
+      std::copy(from.begin(), from.end(), to.begin());
+    };
+    OperatorVector rhs, solution;
+    to_operator(momentum_rhs, rhs);
+    if (velocity_constraints.has_inhomogeneities())
+      {
+        Vector constrained_values(velocity_owned, communicator);
+        velocity_constraints.distribute(constrained_values);
+        OperatorVector constrained;
+        to_operator(constrained_values, constrained);
+        momentum_operator->subtract_constrained_values(rhs, constrained);
+      }
+    velocity_new = initial_guess;
+    velocity_constraints.set_zero(velocity_new);
+    to_operator(velocity_new, solution);
+
+    DiagonalMatrix<OperatorVector> jacobi;
+    to_operator(momentum_diagonal, jacobi.get_vector());
+    for (const unsigned int i : momentum_operator->constrained_dofs())
+      jacobi.get_vector().local_element(i) = 1;
+    for (double &entry : jacobi.get_vector())
+      entry = 1 / entry;
+
+    SolverControl control(parameters.max_linear_iterations,
+                          parameters.linear_tolerance * rhs.l2_norm());
+    SolverGMRES<OperatorVector>(
+      control, typename SolverGMRES<OperatorVector>::AdditionalData(50, true))
+      .solve(*momentum_operator, solution, rhs, jacobi);
+    check_convergence(control, "the momentum solve");
+    std::copy(solution.begin(), solution.end(), velocity_new.begin());
     velocity_constraints.distribute(velocity_new);
     return control.last_step();
   }

@@ -28,7 +28,8 @@ namespace riprap {
       automatic, ///< chosen by the scene (see .cc)
       amg,
       ilu,
-      jacobi
+      jacobi,
+      matrix_free ///< Jacobi, no matrix (MomentumOperator)
     };
     MomentumPreconditioner momentum_preconditioner = MomentumPreconditioner::automatic;
     unsigned int           momentum_rebuild        = 10;

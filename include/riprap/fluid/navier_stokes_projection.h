@@ -25,6 +25,9 @@ namespace dealii {
 }
 
 namespace riprap {
+  template <int dim>
+  class MomentumOperator;
+
   /**
    * Incompressible Navier-Stokes by incremental pressure correction (Guermond, Minev &
    * Shen 2006), rotational or standard form, with BDF2 in time (BDF1 for the first step,
@@ -75,6 +78,7 @@ namespace riprap {
       const FluidParameters                                   &parameters,
       const MeshParameters                                    &mesh,
       dealii::TimerOutput                                     &timer);
+    ~NavierStokesProjection();
 
     void set_coefficients(std::shared_ptr<const FluidCoefficients<dim>> coefficients);
 
@@ -136,6 +140,7 @@ namespace riprap {
     void          build_momentum_preconditioner(double mass_coefficient);
     const Vector &boundary_marker(dealii::types::boundary_id id) const;
     unsigned int  solve_momentum(double mass_coefficient);
+    unsigned int  solve_momentum_without_matrix();
     /// Divergence terms for the pressure step and the diagnostics of the new velocity.
     void assemble_divergence(double increment_coefficient);
     void update_ghosts();
@@ -180,7 +185,11 @@ namespace riprap {
     dealii::TrilinosWrappers::SparseMatrix    density_laplace;
     dealii::TrilinosWrappers::PreconditionAMG density_laplace_preconditioner;
     std::unique_ptr<dealii::TrilinosWrappers::PreconditionBase> momentum_preconditioner;
-    mutable std::map<dealii::types::boundary_id, Vector>        boundary_markers;
+    /// In place of momentum_matrix where the preconditioner is matrix-free, with the
+    /// matrix's diagonal (hanging nodes taken with their weight, not its square).
+    std::unique_ptr<MomentumOperator<dim>>               momentum_operator;
+    Vector                                               momentum_diagonal;
+    mutable std::map<dealii::types::boundary_id, Vector> boundary_markers;
     double grad_div_coefficient    = 0; ///< c of c rho h^2 (a0/dt) (div u, div v)
     double entropy_viscosity_limit = 0; ///< c_max of the entropy viscosity
     /// Walls hold the tangential velocity by Nitsche's method, the normal one at the
