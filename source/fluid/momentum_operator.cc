@@ -9,7 +9,7 @@ namespace riprap {
   using namespace dealii;
 
   namespace {
-    /// The slot batch * lanes + lane that holds one cell or face of a batch.
+    /// Cells and faces per batch: lane l of batch b holds its data at slot b * lanes + l.
     constexpr unsigned int lanes = VectorizedArray<double>::size();
   } // namespace
 

@@ -499,7 +499,10 @@ namespace riprap {
       assemble_divergence(-a0 * coefficients->reference_density() / dt);
       const bool variable_density = !coefficients->uniform_density();
       if (variable_density)
-        density_laplace_preconditioner.initialize(density_laplace, poisson_amg_data());
+        {
+          TimerOutput::Scope setup(timer, "fluid: pressure preconditioner setup");
+          density_laplace_preconditioner.initialize(density_laplace, poisson_amg_data());
+        }
       SolverControl control(parameters.max_linear_iterations,
                             parameters.linear_tolerance * divergence_rhs.l2_norm());
       if (divergence_rhs.l2_norm() > 0)
