@@ -11,6 +11,15 @@ namespace riprap {
   namespace {
     /// Cells and faces per batch: lane l of batch b holds its data at slot b * lanes + l.
     constexpr unsigned int lanes = VectorizedArray<double>::size();
+
+    /// The first entry of the points of @p slot in arrays of @p n_points per batch,
+    /// and its lane.
+    std::pair<std::size_t, unsigned int> first_entry_and_lane(const unsigned int slot,
+                                                              const unsigned int n_points)
+    {
+      Assert(slot != numbers::invalid_unsigned_int, ExcInternalError());
+      return {std::size_t(slot / lanes) * n_points, slot % lanes};
+    }
   } // namespace
 
   template <int dim>
@@ -76,10 +85,8 @@ namespace riprap {
                                        const Tensor<1, dim> *cell_convection,
                                        const double         *cell_grad_div)
   {
-    const unsigned int slot = cell_slot[cell->active_cell_index()];
-    Assert(slot != numbers::invalid_unsigned_int, ExcInternalError());
-    const std::size_t  first = (slot / lanes) * n_cell_points;
-    const unsigned int lane  = slot % lanes;
+    const auto [first, lane] =
+      first_entry_and_lane(cell_slot[cell->active_cell_index()], n_cell_points);
     for (unsigned int q = 0; q < n_cell_points; ++q)
       {
         reaction[first + q][lane]  = cell_reaction[q];
@@ -96,11 +103,9 @@ namespace riprap {
                                        const double        *penalty,
                                        const double        *face_mu)
   {
-    const unsigned int slot =
-      face_slot[cell->active_cell_index() * GeometryInfo<dim>::faces_per_cell + face];
-    Assert(slot != numbers::invalid_unsigned_int, ExcInternalError());
-    const std::size_t  first = (slot / lanes) * n_face_points;
-    const unsigned int lane  = slot % lanes;
+    const auto [first, lane] = first_entry_and_lane(
+      face_slot[cell->active_cell_index() * GeometryInfo<dim>::faces_per_cell + face],
+      n_face_points);
     for (unsigned int q = 0; q < n_face_points; ++q)
       {
         face_penalty[first + q][lane]   = penalty[q];
@@ -132,7 +137,20 @@ namespace riprap {
       const MatrixFree<dim, double> &, Vector &, const Vector &, const Range &)>;
     const Number forward_share  = make_vectorized_array(forward);
     const Number backward_share = make_vectorized_array(1 - forward);
-    const Worker cell_part      = [&](const MatrixFree<dim, double> &,
+    // On cells and faces alike: u and grad u at the points from the DoFs (the plain
+    // ones, constrained values included, or with the constraints resolved), and back.
+    const auto read_and_evaluate = [plain](auto &phi, const Vector &in) {
+      if (plain)
+        phi.read_dof_values_plain(in);
+      else
+        phi.read_dof_values(in);
+      phi.evaluate(EvaluationFlags::values | EvaluationFlags::gradients);
+    };
+    const auto integrate_and_add = [](auto &phi, Vector &out) {
+      phi.integrate(EvaluationFlags::values | EvaluationFlags::gradients);
+      phi.distribute_local_to_global(out);
+    };
+    const Worker cell_part = [&](const MatrixFree<dim, double> &,
                                  Vector       &out,
                                  const Vector &in,
                                  const Range  &range) {
@@ -140,11 +158,7 @@ namespace riprap {
       for (unsigned int batch = range.first; batch < range.second; ++batch)
         {
           phi.reinit(batch);
-          if (plain)
-            phi.read_dof_values_plain(in);
-          else
-            phi.read_dof_values(in);
-          phi.evaluate(EvaluationFlags::values | EvaluationFlags::gradients);
+          read_and_evaluate(phi, in);
           const std::size_t first = batch * n_cell_points;
           for (unsigned int q = 0; q < n_cell_points; ++q)
             {
@@ -160,8 +174,7 @@ namespace riprap {
               phi.submit_value(value, q);
               phi.submit_gradient(flux, q);
             }
-          phi.integrate(EvaluationFlags::values | EvaluationFlags::gradients);
-          phi.distribute_local_to_global(out);
+          integrate_and_add(phi, out);
         }
     };
     const Worker no_inner_faces =
@@ -176,11 +189,7 @@ namespace riprap {
           if (!face_term_ids.count(data.get_boundary_id(face)))
             continue;
           phi.reinit(face);
-          if (plain)
-            phi.read_dof_values_plain(in);
-          else
-            phi.read_dof_values(in);
-          phi.evaluate(EvaluationFlags::values | EvaluationFlags::gradients);
+          read_and_evaluate(phi, in);
           const std::size_t first = (face - data.n_inner_face_batches()) * n_face_points;
           for (unsigned int q = 0; q < n_face_points; ++q)
             {
@@ -190,8 +199,7 @@ namespace riprap {
                 face_penalty[first + q] * u - mu * phi.get_normal_derivative(q), q);
               phi.submit_normal_derivative(-mu * u, q);
             }
-          phi.integrate(EvaluationFlags::values | EvaluationFlags::gradients);
-          phi.distribute_local_to_global(out);
+          integrate_and_add(phi, out);
         }
     };
     if (face_term_ids.empty())
