@@ -34,7 +34,8 @@ set_target_properties(riprap_lib PROPERTIES OUTPUT_NAME riprap)
 target_include_directories(riprap_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(riprap_lib Eigen3::Eigen)
 target_compile_options(riprap_lib PRIVATE -Wall -Wextra)
-# -O3 vectorises the loops of the momentum cell matrices (deal.II's flags give -O2).
+# -O3 vectorises the loops of the momentum cell matrices and inlines the matrix-free
+# operator's point loop (deal.II's flags give -O2).
 set_source_files_properties(source/fluid/navier_stokes_projection.cc
   source/fluid/momentum_operator.cc PROPERTIES COMPILE_OPTIONS -O3)
 deal_ii_setup_target(riprap_lib)
