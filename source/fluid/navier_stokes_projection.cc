@@ -702,14 +702,20 @@ namespace riprap {
           const double h = cell->minimum_vertex_distance();
           const double artificial_viscosity =
             entropy_viscosity_limit > 0 ? entropy_viscosity(h / velocity_fe.degree) : 0;
-          symmetric_part  = 0;
-          convective_part = 0;
-          local_rhs       = 0;
-          for (auto &matrix : directional_penalty)
-            matrix = 0;
-          std::fill(base_diagonal.begin(), base_diagonal.end(), 0.0);
-          for (auto &diagonal : directional_diagonal)
-            std::fill(diagonal.begin(), diagonal.end(), 0.0);
+          local_rhs = 0;
+          if (without_matrix)
+            {
+              std::fill(base_diagonal.begin(), base_diagonal.end(), 0.0);
+              for (auto &diagonal : directional_diagonal)
+                std::fill(diagonal.begin(), diagonal.end(), 0.0);
+            }
+          else
+            {
+              symmetric_part  = 0;
+              convective_part = 0;
+              for (auto &matrix : directional_penalty)
+                matrix = 0;
+            }
           // The mass balance R = (rho^(n+1) - rho^n) / dt + div(rho_m u*) at the points
           // (the step is first order where the density varies: mass_coefficient =
           // 1/dt). The energy-consistent form below holds a drag R/2 u^(n+1); without
