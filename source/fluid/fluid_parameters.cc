@@ -64,22 +64,18 @@ namespace riprap {
       "auto",
       Anything(),
       "Coefficient c of the grad-div term c rho h^2 (a0/dt) (div u, div v) of the "
-      "momentum "
-      "step (h: the cell size), which keeps the velocity close to divergence-free where "
-      "a large pressure gradient is hard to represent; 'auto': 0.1 where the density "
-      "varies, 0 at uniform density.");
+      "momentum step (h: the cell size), which keeps the velocity close to "
+      "divergence-free where a large pressure gradient is hard to represent; 'auto': "
+      "0.02 where the density varies, 0 at uniform density.");
     prm.declare_entry(
       "entropy viscosity",
-      "auto",
-      Anything(),
+      "0",
+      Double(0),
       "Largest artificial viscosity c_max: nu = min(c_max h |u|, c_E h^2 |R| / "
-      "|u|_max^2) "
-      "per cell with R the residual of the kinetic energy equation (Guermond, Pasquetti "
-      "& Popov 2011), h the node spacing; it damps the grid-scale noise of "
-      "under-resolved "
-      "convection and vanishes where the flow is resolved; 'auto': 0.02 where the "
-      "density "
-      "varies, 0 (none) at uniform density.");
+      "|u|_max^2) per cell with R the residual of the kinetic energy equation "
+      "(Guermond, Pasquetti & Popov 2011), h the node spacing; it damps grid-scale "
+      "noise of under-resolved convection, and near no-slip walls it slows a surge "
+      "(doc/method.md); 0: none.");
     prm.declare_entry(
       "entropy residual factor", "1", Double(0), "c_E of the entropy viscosity.");
     prm.declare_entry(
@@ -164,7 +160,7 @@ namespace riprap {
                                 : MomentumPreconditioner::matrix_free;
     momentum_rebuild        = prm.get_integer("momentum preconditioner rebuild");
     grad_div                = automatic_or_number(file, "fluid/grad-div penalty");
-    entropy_viscosity       = automatic_or_number(file, "fluid/entropy viscosity");
+    entropy_viscosity       = prm.get_double("entropy viscosity");
     entropy_residual        = prm.get_double("entropy residual factor");
     const std::string walls = prm.get("no-slip walls");
     no_slip_walls           = walls == "auto"     ? NoSlipWalls::automatic

@@ -155,10 +155,11 @@ namespace riprap {
     std::shared_ptr<const FluidCoefficients<dim>> new_coefficients)
   {
     coefficients = std::move(new_coefficients);
-    // Where the density varies the momentum step needs both (doc/method.md).
+    // Where the density varies the momentum step needs the grad-div term
+    // (doc/method.md).
     const bool varying      = !coefficients->uniform_density();
-    grad_div_coefficient    = parameters.grad_div.value_or(varying ? 0.1 : 0.0);
-    entropy_viscosity_limit = parameters.entropy_viscosity.value_or(varying ? 0.02 : 0.0);
+    grad_div_coefficient    = parameters.grad_div.value_or(varying ? 0.02 : 0.0);
+    entropy_viscosity_limit = parameters.entropy_viscosity;
     using Walls             = FluidParameters::NoSlipWalls;
     weak_walls              = parameters.no_slip_walls == Walls::weak ||
                  (parameters.no_slip_walls == Walls::automatic && varying);

@@ -33,10 +33,11 @@ namespace riprap {
     };
     MomentumPreconditioner momentum_preconditioner = MomentumPreconditioner::automatic;
     unsigned int           momentum_rebuild        = 10;
-    /// Stabilisation of the momentum step; empty: chosen by the scene (see .cc).
+    /// Stabilisation of the momentum step; grad_div empty: chosen by the scene (see
+    /// .cc).
     std::optional<double> grad_div;
-    std::optional<double> entropy_viscosity;
-    double                entropy_residual = 1;
+    double                entropy_viscosity = 0;
+    double                entropy_residual  = 1;
     enum class NoSlipWalls
     {
       automatic, ///< chosen by the scene (see .cc)
