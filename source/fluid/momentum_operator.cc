@@ -233,6 +233,36 @@ namespace riprap {
   }
 
   template <int dim>
+  void MomentumOperator<dim>::evaluate(const cell_iterator &cell,
+                                       const Vector        &field,
+                                       Tensor<1, dim>      *values,
+                                       Tensor<2, dim>      *gradients) const
+  {
+    const unsigned int slot = cell_slot[cell->active_cell_index()];
+    Assert(slot != numbers::invalid_unsigned_int, ExcInternalError());
+    // The degree chosen at run time: the library's precompiled kernels do the work.
+    FEEvaluation<dim, -1, 0, dim, double> phi(data);
+    phi.reinit(slot / lanes);
+    phi.read_dof_values_plain(field);
+    phi.evaluate(gradients ? EvaluationFlags::values | EvaluationFlags::gradients
+                           : EvaluationFlags::values);
+    const unsigned int lane = slot % lanes;
+    for (unsigned int q = 0; q < n_cell_points; ++q)
+      {
+        const Tensor<1, dim, Number> value = phi.get_value(q);
+        for (unsigned int c = 0; c < dim; ++c)
+          values[q][c] = value[c][lane];
+        if (gradients)
+          {
+            const Tensor<2, dim, Number> gradient = phi.get_gradient(q);
+            for (unsigned int c = 0; c < dim; ++c)
+              for (unsigned int d = 0; d < dim; ++d)
+                gradients[q][c][d] = gradient[c][d][lane];
+          }
+      }
+  }
+
+  template <int dim>
   const std::vector<unsigned int> &MomentumOperator<dim>::constrained_dofs() const
   {
     return data.get_constrained_dofs();

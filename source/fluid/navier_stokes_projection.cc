@@ -71,6 +71,18 @@ namespace riprap {
       }
     };
 
+    /// The owned values of @p from in @p to, a vector of @p op's layout: both hold the
+    /// same owned DoFs in the same order.
+    template <int dim>
+    void copy_to_operator_layout(const MomentumOperator<dim>            &op,
+                                 const TrilinosWrappers::MPI::Vector    &from,
+                                 typename MomentumOperator<dim>::Vector &to)
+    {
+      op.initialize_dof_vector(to);
+      AssertDimension(from.locally_owned_size(), to.locally_owned_size());
+      std::copy(from.begin(), from.end(), to.begin());
+    }
+
     /// Local DoF index of each (component, scalar base function) of a vector FE_Q.
     template <int dim>
     std::vector<std::array<unsigned int, dim>> component_dofs(
@@ -568,18 +580,29 @@ namespace riprap {
   {
     const QGauss<dim>     quadrature(velocity_fe.degree + 1);
     const QGauss<dim - 1> face_quadrature(velocity_fe.degree + 1);
-    FEValues<dim>         fe_values(mapping,
-                            velocity_fe,
-                            quadrature,
-                            update_values | update_gradients | update_JxW_values |
-                              update_quadrature_points);
+    // FEValues of the vector element copies the shape functions into each component
+    // at every cell: it only reads the velocities where there is no operator (below).
+    // The shape functions come from the scalar element, the same for each component.
+    FEValues<dim> fe_values(
+      mapping, velocity_fe, quadrature, update_values | update_gradients);
+    FEValues<dim>     base_values(mapping,
+                              velocity_fe.base_element(0),
+                              quadrature,
+                              update_values | update_gradients | update_JxW_values |
+                                update_quadrature_points);
     FEValues<dim>     pressure_values(mapping, *pressure_fe, quadrature, update_values);
     FEFaceValues<dim> face_values(mapping,
                                   velocity_fe,
                                   face_quadrature,
                                   update_values | update_normal_vectors |
+                                    update_JxW_values | update_quadrature_points);
+    // The weak walls' terms need the scalar shape functions only.
+    FEFaceValues<dim> wall_values(mapping,
+                                  velocity_fe.base_element(0),
+                                  face_quadrature,
+                                  update_values | update_normal_vectors |
                                     update_JxW_values | update_quadrature_points |
-                                    (weak_walls ? update_gradients : update_default));
+                                    update_gradients);
 
     const FEValuesExtractors::Vector velocities(0);
     const auto                       dofs_of = component_dofs(velocity_fe);
@@ -658,8 +681,6 @@ namespace riprap {
       const double limit = entropy_viscosity_limit * node_spacing * speed;
       if (previous_dt == 0 || energy_scale == 0)
         return 0.0;
-      fe_values[velocities].get_function_values(velocity_old_ghosted, now);
-      fe_values[velocities].get_function_values(velocity_older_ghosted, before);
       for (unsigned int q = 0; q < n_q; ++q)
         {
           const Tensor<1, dim> energy_gradient = transpose(now_gradient[q]) * now[q];
@@ -674,32 +695,68 @@ namespace riprap {
                         residual / energy_scale);
     };
 
+    // The velocities at the points: without a matrix from the operator (vectors of
+    // its layout, read by local index), else by FEValues of the vector element.
+    const bool needs_old_gradient = lagged_coupling || entropy_viscosity_limit > 0;
+    typename MomentumOperator<dim>::Vector extrapolated_field, history_field, old_field,
+      older_field;
+    std::vector<Tensor<2, dim>> advecting_gradient(n_q);
     if (without_matrix)
       {
         momentum_operator->set_convection_split(forward);
-        momentum_diagonal = 0;
+        momentum_diagonal   = 0;
+        const auto to_field = [&](const Vector &from, auto &to) {
+          copy_to_operator_layout(*momentum_operator, from, to);
+          to.update_ghost_values();
+        };
+        to_field(extrapolated_velocity, extrapolated_field);
+        to_field(velocity_rate, history_field);
+        if (needs_old_gradient)
+          to_field(velocity_old, old_field);
+        if (entropy_viscosity_limit > 0)
+          to_field(velocity_older, older_field);
       }
     else
       momentum_matrix = 0;
+    const auto read_velocities = [&](const auto &cell) {
+      if (without_matrix)
+        {
+          momentum_operator->evaluate(
+            cell, extrapolated_field, advecting.data(), advecting_gradient.data());
+          for (unsigned int q = 0; q < n_q; ++q)
+            advecting_divergence[q] = trace(advecting_gradient[q]);
+          momentum_operator->evaluate(cell, history_field, history.data(), nullptr);
+          if (needs_old_gradient)
+            momentum_operator->evaluate(cell, old_field, now.data(), now_gradient.data());
+          if (entropy_viscosity_limit > 0)
+            momentum_operator->evaluate(cell, older_field, before.data(), nullptr);
+          return;
+        }
+      fe_values.reinit(cell);
+      fe_values[velocities].get_function_values(extrapolated_velocity_ghosted, advecting);
+      fe_values[velocities].get_function_divergences(extrapolated_velocity_ghosted,
+                                                     advecting_divergence);
+      fe_values[velocities].get_function_values(velocity_history_ghosted, history);
+      if (needs_old_gradient)
+        fe_values[velocities].get_function_gradients(velocity_old_ghosted, now_gradient);
+      if (entropy_viscosity_limit > 0)
+        {
+          fe_values[velocities].get_function_values(velocity_old_ghosted, now);
+          fe_values[velocities].get_function_values(velocity_older_ghosted, before);
+        }
+    };
+
     momentum_rhs = 0;
     for (const auto &cell : velocity_dofs.active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          fe_values.reinit(cell);
+          base_values.reinit(typename Triangulation<dim>::active_cell_iterator(cell));
           pressure_values.reinit(typename DoFHandler<dim>::active_cell_iterator(
             &triangulation, cell->level(), cell->index(), &pressure_dofs));
-          fe_values[velocities].get_function_values(extrapolated_velocity_ghosted,
-                                                    advecting);
-          fe_values[velocities].get_function_divergences(extrapolated_velocity_ghosted,
-                                                         advecting_divergence);
-          fe_values[velocities].get_function_values(velocity_history_ghosted, history);
+          read_velocities(cell);
           pressure_values.get_function_values(pressure_predictor_ghosted, predictor);
           coefficients->evaluate(
-            cell, quadrature, fe_values.get_quadrature_points(), time, values);
-
-          if (lagged_coupling || entropy_viscosity_limit > 0)
-            fe_values[velocities].get_function_gradients(velocity_old_ghosted,
-                                                         now_gradient);
+            cell, quadrature, base_values.get_quadrature_points(), time, values);
           const double h = cell->minimum_vertex_distance();
           const double artificial_viscosity =
             entropy_viscosity_limit > 0 ? entropy_viscosity(h / velocity_fe.degree) : 0;
@@ -739,7 +796,7 @@ namespace riprap {
                     0.5 * (values.density[q] + values.previous_density[q]) *
                       advecting_divergence[q];
                   const double rate =
-                    mass_residual[q] * advecting[q].norm_square() * fe_values.JxW(q);
+                    mass_residual[q] * advecting[q].norm_square() * base_values.JxW(q);
                   (rate > 0 ? growth : decay) += std::abs(rate);
                 }
               drag_share = growth > 0 ? std::max(0.0, 1 - decay / growth) : 0;
@@ -748,11 +805,11 @@ namespace riprap {
             {
               for (unsigned int b = 0; b < n_base; ++b)
                 {
-                  phi[b]      = fe_values.shape_value(dofs_of[b][0], q);
-                  grad_phi[b] = fe_values.shape_grad(dofs_of[b][0], q);
+                  phi[b]      = base_values.shape_value(b, q);
+                  grad_phi[b] = base_values.shape_grad(b, q);
                 }
               const double rho    = values.density[q];
-              const double JxW    = fe_values.JxW(q);
+              const double JxW    = base_values.JxW(q);
               const double mu     = values.viscosity[q] + rho * artificial_viscosity;
               const double mu_JxW = mu * JxW;
               // A varying density takes the form of Guermond & Quartapelle (2000): the
@@ -882,29 +939,29 @@ namespace riprap {
                   mesh.boundaries.at(cell->face(f)->boundary_id()).type ==
                     BoundaryType::wall)
                 {
-                  face_values.reinit(cell, f);
+                  wall_values.reinit(
+                    typename Triangulation<dim>::active_cell_iterator(cell), f);
                   coefficients->evaluate(cell,
                                          face_points[f],
-                                         face_values.get_quadrature_points(),
+                                         wall_values.get_quadrature_points(),
                                          time,
                                          face_coefficients);
                   const double normal_size = cell->extent_in_direction(
                     GeometryInfo<dim>::unit_normal_direction[f]);
                   const double degree = velocity_fe.degree;
-                  for (const unsigned int q : face_values.quadrature_point_indices())
+                  for (const unsigned int q : wall_values.quadrature_point_indices())
                     {
                       const double mu =
                         face_coefficients.viscosity[q] +
                         face_coefficients.density[q] * artificial_viscosity;
-                      const double JxW = face_values.JxW(q);
+                      const double JxW = wall_values.JxW(q);
                       const double penalty =
                         parameters.wall_penalty * degree * degree * mu / normal_size;
-                      const Tensor<1, dim> normal = face_values.normal_vector(q);
+                      const Tensor<1, dim> normal = wall_values.normal_vector(q);
                       for (unsigned int b = 0; b < n_base; ++b)
                         {
-                          face_phi[b] = face_values.shape_value(dofs_of[b][0], q);
-                          normal_derivative[b] =
-                            face_values.shape_grad(dofs_of[b][0], q) * normal;
+                          face_phi[b]          = wall_values.shape_value(b, q);
+                          normal_derivative[b] = wall_values.shape_grad(b, q) * normal;
                         }
                       if (without_matrix)
                         {
@@ -1112,13 +1169,9 @@ namespace riprap {
   template <int dim>
   unsigned int NavierStokesProjection<dim>::solve_momentum_without_matrix()
   {
-    using OperatorVector = typename MomentumOperator<dim>::Vector;
-    // The operator's vectors and the Trilinos ones hold the same owned DoFs in the
-    // same order.
+    using OperatorVector   = typename MomentumOperator<dim>::Vector;
     const auto to_operator = [&](const Vector &from, OperatorVector &to) {
-      momentum_operator->initialize_dof_vector(to);
-      AssertDimension(from.locally_owned_size(), to.locally_owned_size());
-      std::copy(from.begin(), from.end(), to.begin());
+      copy_to_operator_layout(*momentum_operator, from, to);
     };
     OperatorVector rhs, solution;
     to_operator(momentum_rhs, rhs);
@@ -1156,15 +1209,30 @@ namespace riprap {
   void NavierStokesProjection<dim>::assemble_divergence(
     const double increment_coefficient)
   {
-    Vector velocity_ghosted(velocity_owned, velocity_relevant, communicator);
-    velocity_ghosted = velocity_new;
-
     const QGauss<dim> quadrature(velocity_fe.degree + 1);
-    FEValues<dim>     fe_values(mapping,
-                            velocity_fe,
-                            quadrature,
-                            update_values | update_gradients | update_JxW_values |
-                              update_quadrature_points);
+    // The velocity at the points: from the matrix-free operator where there is one
+    // (as in assemble_momentum), else by FEValues of the vector element.
+    const bool through_operator = momentum_preconditioner_kind ==
+                                  FluidParameters::MomentumPreconditioner::matrix_free;
+    Vector                                 velocity_ghosted;
+    typename MomentumOperator<dim>::Vector velocity_field;
+    if (through_operator)
+      {
+        copy_to_operator_layout(*momentum_operator, velocity_new, velocity_field);
+        velocity_field.update_ghost_values();
+      }
+    else
+      {
+        velocity_ghosted.reinit(velocity_owned, velocity_relevant, communicator);
+        velocity_ghosted = velocity_new;
+      }
+    FEValues<dim> fe_values(
+      mapping, velocity_fe, quadrature, update_values | update_gradients);
+    FEValues<dim>               base_values(mapping,
+                              velocity_fe.base_element(0),
+                              quadrature,
+                              update_JxW_values | update_quadrature_points);
+    std::vector<Tensor<2, dim>> gradient(through_operator ? quadrature.size() : 0);
     // Where the density varies, the operator -div((chi/rho) grad phi) of this step is
     // assembled here too: it needs the same cells and coefficients.
     const bool    variable_density = !coefficients->uniform_density();
@@ -1193,14 +1261,26 @@ namespace riprap {
     for (const auto &cell : velocity_dofs.active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          fe_values.reinit(cell);
+          base_values.reinit(typename Triangulation<dim>::active_cell_iterator(cell));
           typename DoFHandler<dim>::active_cell_iterator pressure_cell(
             &triangulation, cell->level(), cell->index(), &pressure_dofs);
           pressure_values.reinit(pressure_cell);
-          fe_values[velocities].get_function_values(velocity_ghosted, u);
-          fe_values[velocities].get_function_divergences(velocity_ghosted, divergence);
+          if (through_operator)
+            {
+              momentum_operator->evaluate(
+                cell, velocity_field, u.data(), gradient.data());
+              for (unsigned int q = 0; q < n_q; ++q)
+                divergence[q] = trace(gradient[q]);
+            }
+          else
+            {
+              fe_values.reinit(cell);
+              fe_values[velocities].get_function_values(velocity_ghosted, u);
+              fe_values[velocities].get_function_divergences(velocity_ghosted,
+                                                             divergence);
+            }
           coefficients->evaluate(
-            cell, quadrature, fe_values.get_quadrature_points(), current_time, values);
+            cell, quadrature, base_values.get_quadrature_points(), current_time, values);
 
           local_divergence = 0;
           local_rotational = 0;
@@ -1208,7 +1288,7 @@ namespace riprap {
           double max_speed = 0;
           for (unsigned int q = 0; q < n_q; ++q)
             {
-              const double JxW = fe_values.JxW(q);
+              const double JxW = base_values.JxW(q);
               if (variable_density)
                 for (unsigned int i = 0; i < n_dofs; ++i)
                   for (unsigned int j = 0; j < n_dofs; ++j)

@@ -70,6 +70,16 @@ namespace riprap {
 
     void initialize_dof_vector(Vector &vector) const;
 
+    /// The values and, where @p gradients is not null, the gradients of @p field at
+    /// the quadrature points of @p cell, in the order of set_cell(): a vector of this
+    /// operator's layout, its ghost values updated and its constraints distributed.
+    /// Reads by local index and sum factorisation, which costs a fraction of
+    /// FEValues on a vector of global indices.
+    void evaluate(const cell_iterator    &cell,
+                  const Vector           &field,
+                  dealii::Tensor<1, dim> *values,
+                  dealii::Tensor<2, dim> *gradients) const;
+
     /// Local indices of the locally owned constrained DoFs.
     const std::vector<unsigned int> &constrained_dofs() const;
 
