@@ -23,6 +23,19 @@ namespace riprap {
   } // namespace
 
   template <int dim>
+  struct MomentumOperator<dim>::PointEvaluator
+  {
+    // The degree chosen at run time: the library's precompiled kernels do the work.
+    FEEvaluation<dim, -1, 0, dim, double> phi;
+  };
+
+  template <int dim>
+  MomentumOperator<dim>::MomentumOperator() = default;
+
+  template <int dim>
+  MomentumOperator<dim>::~MomentumOperator() = default;
+
+  template <int dim>
   void MomentumOperator<dim>::reinit(const Mapping<dim>                 &mapping,
                                      const DoFHandler<dim>              &dofs,
                                      const AffineConstraints<double>    &constraints,
@@ -38,6 +51,7 @@ namespace riprap {
       additional.mapping_update_flags_boundary_faces =
         update_values | update_gradients | update_JxW_values | update_normal_vectors;
     data.reinit(mapping, dofs, constraints, QGauss<1>(n_q_points_1d), additional);
+    point_evaluator = std::make_unique<PointEvaluator>(PointEvaluator{{data}});
 
     n_cell_points              = Utilities::pow(n_q_points_1d, dim);
     n_face_points              = Utilities::pow(n_q_points_1d, dim - 1);
@@ -240,8 +254,7 @@ namespace riprap {
   {
     const unsigned int slot = cell_slot[cell->active_cell_index()];
     Assert(slot != numbers::invalid_unsigned_int, ExcInternalError());
-    // The degree chosen at run time: the library's precompiled kernels do the work.
-    FEEvaluation<dim, -1, 0, dim, double> phi(data);
+    auto &phi = point_evaluator->phi;
     phi.reinit(slot / lanes);
     phi.read_dof_values_plain(field);
     phi.evaluate(gradients ? EvaluationFlags::values | EvaluationFlags::gradients

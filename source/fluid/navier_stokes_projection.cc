@@ -83,6 +83,17 @@ namespace riprap {
       std::copy(from.begin(), from.end(), to.begin());
     }
 
+    /// @p from in @p to, a vector of @p op's layout with its ghost values, for
+    /// MomentumOperator::evaluate().
+    template <int dim>
+    void copy_to_operator_field(const MomentumOperator<dim>            &op,
+                                const TrilinosWrappers::MPI::Vector    &from,
+                                typename MomentumOperator<dim>::Vector &to)
+    {
+      copy_to_operator_layout(op, from, to);
+      to.update_ghost_values();
+    }
+
     /// Local DoF index of each (component, scalar base function) of a vector FE_Q.
     template <int dim>
     std::vector<std::array<unsigned int, dim>> component_dofs(
@@ -278,8 +289,7 @@ namespace riprap {
     const unsigned int rank = Utilities::MPI::this_mpi_process(communicator);
     momentum_preconditioner.reset();
     boundary_markers.clear();
-    if (momentum_preconditioner_kind ==
-        FluidParameters::MomentumPreconditioner::matrix_free)
+    if (uses_momentum_operator())
       {
         std::set<types::boundary_id> face_term_ids;
         for (const auto &[id, condition] : mesh.boundaries)
@@ -482,7 +492,9 @@ namespace riprap {
     extrapolated_velocity_ghosted = extrapolated_velocity;
     velocity_rate                 = velocity_old;
     velocity_rate.sadd(-a1 / dt, -a2 / dt, velocity_older);
-    velocity_history_ghosted = velocity_rate;
+    // The matrix-free assembly reads the history from the operator's layout.
+    if (!uses_momentum_operator())
+      velocity_history_ghosted = velocity_rate;
 
     // p# = p^n + the pressure gradients that the BDF history of the projected
     // velocity would have carried: -(a1 / dt) dt_n/a0_n phi^n - (a2 / dt) ... phi^(n-1).
@@ -655,8 +667,7 @@ namespace riprap {
 
     // Without a matrix, the coefficients at the points go to momentum_operator, and
     // the cell's diagonal to momentum_diagonal.
-    const bool without_matrix = momentum_preconditioner_kind ==
-                                FluidParameters::MomentumPreconditioner::matrix_free;
+    const bool          without_matrix = uses_momentum_operator();
     std::vector<double> point_reaction(n_q), point_viscosity(n_q), point_grad_div(n_q);
     std::vector<Tensor<1, dim>> point_convection(n_q);
     std::vector<double>         face_penalty(face_quadrature.size()),
@@ -704,17 +715,14 @@ namespace riprap {
     if (without_matrix)
       {
         momentum_operator->set_convection_split(forward);
-        momentum_diagonal   = 0;
-        const auto to_field = [&](const Vector &from, auto &to) {
-          copy_to_operator_layout(*momentum_operator, from, to);
-          to.update_ghost_values();
-        };
-        to_field(extrapolated_velocity, extrapolated_field);
-        to_field(velocity_rate, history_field);
+        momentum_diagonal = 0;
+        copy_to_operator_field(
+          *momentum_operator, extrapolated_velocity, extrapolated_field);
+        copy_to_operator_field(*momentum_operator, velocity_rate, history_field);
         if (needs_old_gradient)
-          to_field(velocity_old, old_field);
+          copy_to_operator_field(*momentum_operator, velocity_old, old_field);
         if (entropy_viscosity_limit > 0)
-          to_field(velocity_older, older_field);
+          copy_to_operator_field(*momentum_operator, velocity_older, older_field);
       }
     else
       momentum_matrix = 0;
@@ -1212,14 +1220,12 @@ namespace riprap {
     const QGauss<dim> quadrature(velocity_fe.degree + 1);
     // The velocity at the points: from the matrix-free operator where there is one
     // (as in assemble_momentum), else by FEValues of the vector element.
-    const bool through_operator = momentum_preconditioner_kind ==
-                                  FluidParameters::MomentumPreconditioner::matrix_free;
+    const bool                             through_operator = uses_momentum_operator();
     Vector                                 velocity_ghosted;
     typename MomentumOperator<dim>::Vector velocity_field;
     if (through_operator)
       {
-        copy_to_operator_layout(*momentum_operator, velocity_new, velocity_field);
-        velocity_field.update_ghost_values();
+        copy_to_operator_field(*momentum_operator, velocity_new, velocity_field);
       }
     else
       {

@@ -9,6 +9,7 @@
 #include <deal.II/lac/la_parallel_vector.h>
 #include <deal.II/matrix_free/matrix_free.h>
 
+#include <memory>
 #include <set>
 #include <vector>
 
@@ -36,6 +37,9 @@ namespace riprap {
   public:
     using Vector        = dealii::LinearAlgebra::distributed::Vector<double>;
     using cell_iterator = typename dealii::DoFHandler<dim>::active_cell_iterator;
+
+    MomentumOperator();
+    ~MomentumOperator();
 
     /// Rebuild for a new mesh or a new set of constrained DoFs; @p face_term_ids:
     /// the boundary ids whose faces carry terms.
@@ -100,5 +104,8 @@ namespace riprap {
     /// Batch * lanes + lane of each active cell, and of each (cell, face) on a
     /// boundary with terms (numbers::invalid_unsigned_int elsewhere).
     std::vector<unsigned int> cell_slot, face_slot;
+    /// The cell evaluator of evaluate(), built once per reinit() rather than per cell.
+    struct PointEvaluator;
+    std::unique_ptr<PointEvaluator> point_evaluator;
   };
 } // namespace riprap

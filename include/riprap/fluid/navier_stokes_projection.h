@@ -141,6 +141,13 @@ namespace riprap {
     const Vector &boundary_marker(dealii::types::boundary_id id) const;
     unsigned int  solve_momentum(double mass_coefficient);
     unsigned int  solve_momentum_without_matrix();
+    /// Whether the momentum step has no matrix: MomentumOperator applies it and reads
+    /// the velocities at the points for the assemblies.
+    bool uses_momentum_operator() const
+    {
+      return momentum_preconditioner_kind ==
+             FluidParameters::MomentumPreconditioner::matrix_free;
+    }
     /// Divergence terms for the pressure step and the diagnostics of the new velocity.
     void assemble_divergence(double increment_coefficient);
     void update_ghosts();
