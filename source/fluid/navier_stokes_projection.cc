@@ -447,6 +447,7 @@ namespace riprap {
     previous_dt         = 0;
     increment_scale     = 0;
     old_increment_scale = 0;
+    domain_drag_share   = 0;
     update_ghosts();
     velocity_new = velocity_old;
     assemble_divergence(0);
@@ -505,6 +506,7 @@ namespace riprap {
       pressure_predictor_ghosted = predictor;
     }
 
+    statistics.drag_share = domain_drag_share;
     {
       TimerOutput::Scope scope(timer, "fluid: assemble momentum");
       // Only inlet values change with time; the rest is rebuilt with the mesh.
@@ -655,9 +657,13 @@ namespace riprap {
     // The convection: rho u*.grad u . v, or its skew-symmetric form where the density
     // varies (below).
     const double forward = variable_density ? 0.5 : 1, backward = 1 - forward;
-    // With a continuous density, the drag of the energy-consistent form is limited by
-    // the mass balance at the points (below).
-    const bool limited_drag = variable_density && coefficients->continuous_density();
+    // With a continuous density the mass balance at the points decides the drag of the
+    // energy-consistent form (below).
+    using DragLimit          = typename FluidCoefficients<dim>::DragLimit;
+    const bool balances_mass = variable_density && coefficients->continuous_density();
+    const DragLimit drag_limit =
+      balances_mass ? coefficients->drag_limit() : DragLimit::none;
+    double                              domain_growth = 0, domain_decay = 0;
     std::vector<double>                 mass_residual(n_q);
     const bool                          grad_div        = grad_div_coefficient > 0;
     const bool                          lagged_coupling = full_stress || grad_div;
@@ -791,9 +797,12 @@ namespace riprap {
           // u* in place of u^(n+1) no more than zero: (R - s max(R, 0), |u*|^2)_K <= 0.
           // It is assembled as the skew form plus (s max(R, 0) - R)/2 rather than as the
           // advective form itself, so that the energy balance holds at the quadrature
-          // points exactly, as the sums above see it.
+          // points exactly, as the sums above see it. s per cell holds back a surge
+          // front, where R > 0 in a layer one cell wide, by a force per area of order
+          // rho |u|^2 that does not vanish with h; the share of the whole domain does
+          // not (doc/method.md).
           double drag_share = 0;
-          if (limited_drag)
+          if (balances_mass)
             {
               double growth = 0, decay = 0;
               for (unsigned int q = 0; q < n_q; ++q)
@@ -807,7 +816,14 @@ namespace riprap {
                     mass_residual[q] * advecting[q].norm_square() * base_values.JxW(q);
                   (rate > 0 ? growth : decay) += std::abs(rate);
                 }
-              drag_share = growth > 0 ? std::max(0.0, 1 - decay / growth) : 0;
+              if (drag_limit == DragLimit::cell)
+                drag_share = growth > 0 ? std::max(0.0, 1 - decay / growth) : 0;
+              else if (drag_limit == DragLimit::domain)
+                {
+                  drag_share = domain_drag_share;
+                  domain_growth += growth;
+                  domain_decay += decay;
+                }
             }
           for (unsigned int q = 0; q < n_q; ++q)
             {
@@ -836,9 +852,9 @@ namespace riprap {
               const double         reaction_density =
                 mass * mass_coefficient +
                 (variable_density ? 0 : 0.5 * rho * advecting_divergence[q]) +
-                (limited_drag ? 0.5 * (drag_share * std::max(mass_residual[q], 0.0) -
-                                       mass_residual[q])
-                              : 0) +
+                (balances_mass ? 0.5 * (drag_share * std::max(mass_residual[q], 0.0) -
+                                        mass_residual[q])
+                               : 0) +
                 values.penalty[q];
               const double reaction = reaction_density * JxW;
               // The grad-div penalty g(u, v) = gamma (div u, div v), gamma = c rho h^2
@@ -1079,6 +1095,12 @@ namespace riprap {
     else
       momentum_matrix.compress(VectorOperation::add);
     momentum_rhs.compress(VectorOperation::add);
+    if (drag_limit == DragLimit::domain)
+      {
+        const double growth = Utilities::MPI::sum(domain_growth, communicator);
+        const double decay  = Utilities::MPI::sum(domain_decay, communicator);
+        domain_drag_share   = growth > 0 ? std::max(0.0, 1 - decay / growth) : 0;
+      }
   }
 
   template <int dim>
@@ -1462,19 +1484,22 @@ namespace riprap {
             previous_dt,
             increment_scale,
             old_increment_scale,
-            current_time};
+            current_time,
+            domain_drag_share};
   }
 
   template <int dim>
   void NavierStokesProjection<dim>::restore_history(const std::vector<double> &values)
   {
-    AssertThrow(values.size() == 5,
-                ExcMessage("the checkpoint's fluid history is damaged"));
+    AssertThrow(values.size() == 6,
+                ExcMessage("the checkpoint's fluid history is damaged or from an "
+                           "earlier version of riprap"));
     steps_taken         = static_cast<unsigned int>(values[0]);
     previous_dt         = values[1];
     increment_scale     = values[2];
     old_increment_scale = values[3];
     current_time        = values[4];
+    domain_drag_share   = values[5];
   }
 
   template <int dim>

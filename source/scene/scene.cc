@@ -273,6 +273,8 @@ namespace riprap {
                                  "min_fraction",
                                  "max_fraction",
                                  "phase_courant",
+                                 "phase_substeps",
+                                 "drag_share",
                                  "surface_front",
                                  "water_front"})
         csv_columns.emplace_back(column);
@@ -502,6 +504,8 @@ namespace riprap {
                     phase_diagnostics.min_fraction,
                     phase_diagnostics.max_fraction,
                     phase_diagnostics.courant,
+                    static_cast<double>(phase_diagnostics.substeps),
+                    statistics.drag_share,
                     phase_diagnostics.surface_front,
                     phase_diagnostics.water_front});
       }

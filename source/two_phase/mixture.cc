@@ -81,6 +81,15 @@ namespace riprap {
   }
 
   template <int dim>
+  typename FluidCoefficients<dim>::DragLimit Mixture<dim>::drag_limit() const
+  {
+    using DragLimit = typename FluidCoefficients<dim>::DragLimit;
+    return parameters.momentum_drag == "cell"     ? DragLimit::cell
+           : parameters.momentum_drag == "domain" ? DragLimit::domain
+                                                  : DragLimit::none;
+  }
+
+  template <int dim>
   bool Mixture<dim>::uniform_density() const
   {
     return parameters.water_density == parameters.air_density;

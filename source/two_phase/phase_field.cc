@@ -8,6 +8,7 @@
 #include <deal.II/lac/trilinos_sparsity_pattern.h>
 #include <deal.II/numerics/data_out.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -44,6 +45,7 @@ namespace riprap {
     face_fluxes.reinit(faces, communicator);
     alpha.reinit(faces.partitioner);
     previous_alpha.reinit(faces.partitioner);
+    substep_start.reinit(faces.partitioner);
     flux.clear();
     flux_rate = 0;
 
@@ -175,7 +177,8 @@ namespace riprap {
   template <int dim>
   double PhaseField<dim>::max_step() const
   {
-    double step = flux_rate > 0 ? phase_parameters.max_courant / flux_rate
+    double step = flux_rate > 0 ? phase_parameters.max_substeps *
+                                    phase_parameters.max_courant / flux_rate
                                 : std::numeric_limits<double>::infinity();
     // Explicit surface tension resolves capillary waves of the finest cells only below
     // dt = sqrt((rho_1 + rho_2) h^3 / (4 pi sigma)) (Brackbill, Kothe & Zemach 1992).
@@ -214,17 +217,29 @@ namespace riprap {
 
     // Heun's method (SSP-RK2): each stage is bounded, so is their mean. On the
     // reversed vortex at 128^2 it lowered the shape error from 0.064 (one stage) to
-    // 0.012 at the same Courant number.
-    previous_alpha = alpha;
-    double inflow  = transport_stage(dt, centre_gradient);
-    inflow += transport_stage(dt, centre_gradient);
-    for (unsigned int i = 0; i < n_owned; ++i)
-      alpha.local_element(i) =
-        0.5 * (previous_alpha.local_element(i) + alpha.local_element(i));
-    alpha.update_ghost_values();
-    current_diagnostics.water_inflow += 0.5 * inflow;
-    current_diagnostics.courant = dt * flux_rate;
-    previous_smoothed           = smoothed;
+    // 0.012 at the same Courant number. The substeps reuse the fluxes and the
+    // compression direction of the step's start.
+    const unsigned int substeps =
+      std::clamp(static_cast<unsigned int>(std::ceil(
+                   dt * flux_rate / phase_parameters.max_courant * (1 - 1e-12))),
+                 1u,
+                 phase_parameters.max_substeps);
+    const double substep = dt / substeps;
+    previous_alpha       = alpha;
+    for (unsigned int s = 0; s < substeps; ++s)
+      {
+        substep_start = alpha;
+        double inflow = transport_stage(substep, centre_gradient);
+        inflow += transport_stage(substep, centre_gradient);
+        for (unsigned int i = 0; i < n_owned; ++i)
+          alpha.local_element(i) =
+            0.5 * (substep_start.local_element(i) + alpha.local_element(i));
+        alpha.update_ghost_values();
+        current_diagnostics.water_inflow += 0.5 * inflow;
+      }
+    current_diagnostics.courant  = substep * flux_rate;
+    current_diagnostics.substeps = substeps;
+    previous_smoothed            = smoothed;
     update_derived_fields();
     update_diagnostics();
   }

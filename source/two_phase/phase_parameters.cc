@@ -74,6 +74,12 @@ namespace riprap {
                       Double(0, 1),
                       "Largest phase Courant number dt * (outflow of a cell) / (cell "
                       "volume); the explicit transport is bounded up to 1.");
+    prm.declare_entry("max substeps",
+                      "1",
+                      Integer(1, 16),
+                      "Transport steps per flow step, at most, each within 'max "
+                      "courant' with the flow's velocity of the step's start: the flow's "
+                      "step may reach this many times the phase's limit.");
     prm.declare_entry("interface smoothing",
                       "2",
                       Double(0.5, 10),
@@ -92,6 +98,17 @@ namespace riprap {
       "(continuous; the drag of the energy-consistent form is then limited by the mass "
       "balance at the points); 'cell' from the cell's alpha_1, with the "
       "energy-consistent form whole. Gravity always takes the cell's alpha_1.");
+    prm.declare_entry(
+      "momentum drag",
+      "cell",
+      Selection("domain|cell|none"),
+      "With the nodal momentum density, the share of the drag R/2 u of the "
+      "energy-consistent form kept where R > 0 (R the mass balance of that density at "
+      "the points; doc/method.md): 'cell' the share that keeps each cell's kinetic "
+      "energy from growing (robust; slows a surge front by an amount that does not "
+      "vanish with h), 'domain' the share that keeps the whole domain's from growing "
+      "(from the step before; the front of interFoam, but faster air where the liquid "
+      "is viscous), 'none' the advective form (not energy-stable).");
   }
 
   void PhaseParameters::parse_parameters(const ParameterFile &file,
@@ -106,11 +123,13 @@ namespace riprap {
     surface_tension = prm.get_double("surface tension");
     compression     = prm.get_double("compression");
     max_courant     = prm.get_double("max courant");
+    max_substeps    = prm.get_integer("max substeps");
     if (max_courant <= 0)
       file.fail("phases/max courant", "must be positive");
     contact_angle          = prm.get_double("contact angle");
     smoothing_cells        = prm.get_double("interface smoothing");
     nodal_momentum_density = prm.get("momentum density") == "nodal";
+    momentum_drag          = prm.get("momentum drag");
 
     inflow_water_fraction = prm.get("inflow water fraction");
     check_function(file, "phases/inflow water fraction", inflow_water_fraction, dim, 1);

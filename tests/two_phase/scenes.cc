@@ -2,8 +2,11 @@
 // field. (2) The first 0.06 s of a 2D dam break (a water column a x 2a, a = 5 cm, open
 // top) give the same water volume and kinetic energy on one and on two
 // MPI ranks; the same expected output, rounded to 7 digits, serves both rank counts.
+// (3) The dam break with two transport steps per flow step, (4) with the drag limited
+// over the domain.
 #include "../riprap_tests.h"
 
+#include <algorithm>
 #include <iomanip>
 #include <sstream>
 
@@ -50,5 +53,74 @@ end
                   phase->diagnostics().max_fraction <= 1 + 1e-6);
   harness.check("the water volume is conserved to 1e-12",
                 std::abs(phase->diagnostics().water_volume - 0.005) < 1e-12 * 0.005);
+
+  // (3) Four times the flow's step with two transport steps in each: the transport stays
+  // within its Courant number, bounded and conservative, and the flow close to (2).
+  riprap_tests::SceneRun<2> substepped(R"(
+set dimension = 2
+subsection simulation
+  set end time = 0.06
+  set max cfl = 2
+  set initial time step = 1e-4
+end
+)" + riprap_tests::dam_break_tank("32, 20") +
+                                         R"(
+subsection phases
+  set max substeps = 2
+end
+)",
+                                       "dam_break_substeps");
+  const auto               &substep_phase = substepped.scene.phase_field()->diagnostics();
+  const auto               &substep_series = substepped.scene.time_series();
+  const auto               &substeps       = substep_series.column("phase_substeps");
+  const auto               &courant        = substep_series.column("phase_courant");
+  const double              energy = dam_break.scene.fluid().diagnostics().kinetic_energy;
+  const double substep_energy = substepped.scene.fluid().diagnostics().kinetic_energy;
+  harness.log("substeps: " + std::to_string(substep_series.n_rows()) + " rows, " +
+              std::to_string(std::count(substeps.begin(), substeps.end(), 2.0)) +
+              " with two transport steps, largest phase Courant number " +
+              std::to_string(*std::max_element(courant.begin(), courant.end())) +
+              ", kinetic energy " + std::to_string(substep_energy));
+  harness.check("with max substeps = 2 some flow steps take two transport steps",
+                std::count(substeps.begin(), substeps.end(), 2.0) > 0);
+  harness.check("each transport step stays within max courant",
+                *std::max_element(courant.begin(), courant.end()) <= 0.5 + 1e-12);
+  harness.check("substeps: alpha within [-1e-6, 1 + 1e-6]",
+                substep_phase.min_fraction >= -1e-6 &&
+                  substep_phase.max_fraction <= 1 + 1e-6);
+  harness.check("substeps: the water volume is conserved to 1e-12",
+                std::abs(substep_phase.water_volume - 0.005) < 1e-12 * 0.005);
+  harness.check("substeps: the kinetic energy within 3 % of one transport step's",
+                std::abs(substep_energy - energy) < 0.03 * energy);
+
+  // (4) The drag limited over the whole domain rather than per cell: less of it, so
+  // more kinetic energy, but not much more this early.
+  riprap_tests::SceneRun<2> domain_drag(R"(
+set dimension = 2
+subsection simulation
+  set end time = 0.06
+  set max cfl = 0.5
+  set initial time step = 1e-4
+end
+)" + riprap_tests::dam_break_tank("32, 20") +
+                                          R"(
+subsection phases
+  set momentum drag = domain
+end
+)",
+                                        "dam_break_domain_drag");
+  const auto               &shares = domain_drag.scene.time_series().column("drag_share");
+  const double domain_energy = domain_drag.scene.fluid().diagnostics().kinetic_energy;
+  harness.log("domain drag: kinetic energy " + std::to_string(domain_energy) +
+              ", largest share " +
+              std::to_string(*std::max_element(shares.begin(), shares.end())));
+  harness.check("the domain's drag share lies in [0, 1]",
+                *std::min_element(shares.begin(), shares.end()) >= 0 &&
+                  *std::max_element(shares.begin(), shares.end()) <= 1);
+  harness.check("the domain's share leaves more kinetic energy, by less than 5 %",
+                domain_energy > energy && domain_energy < 1.05 * energy);
+  harness.check("domain drag: the water volume is conserved to 1e-12",
+                std::abs(domain_drag.scene.phase_field()->diagnostics().water_volume -
+                         0.005) < 1e-12 * 0.005);
   return 0;
 }

@@ -75,6 +75,22 @@ namespace riprap {
       return false;
     }
 
+    /// With a continuous density, how much of the drag R/2 u of the energy-consistent
+    /// form (R the mass balance at the points) the momentum step keeps where R > 0:
+    /// the share that lets no cell's kinetic energy grow, the share that lets the whole
+    /// domain's not grow (found at one step, used at the next), or none (the
+    /// advective form).
+    enum class DragLimit
+    {
+      cell,
+      domain,
+      none
+    };
+    virtual DragLimit drag_limit() const
+    {
+      return DragLimit::cell;
+    }
+
     /// A lower bound of the density: the constant coefficient of the pressure
     /// Poisson equation (Guermond & Salgado 2009).
     virtual double reference_density() const = 0;

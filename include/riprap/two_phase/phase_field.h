@@ -143,8 +143,9 @@ namespace riprap {
       double initial_volume = 0; ///< of the initial water
       /// (water_volume - initial_volume - water_inflow) / initial_volume: 0 up to
       /// round-off, the conservation of the transport and of the mesh changes.
-      double volume_balance = 0;
-      double courant        = 0; ///< of the last step
+      double       volume_balance = 0;
+      double       courant        = 0; ///< of the last transport step
+      unsigned int substeps       = 1; ///< transport steps in the last flow step
       /// Largest x of the surface alpha_1 = 1/2 (level set zero); NaN without one.
       double surface_front = 0;
       /// Largest x the water reaches by its cells: x_c + (alpha_1 - 1/2) h_x over the
@@ -206,7 +207,7 @@ namespace riprap {
     double                                 finest_cell = 0; ///< smallest vertex distance
     std::unique_ptr<dealii::Function<dim>> inflow_fraction;
 
-    CellVector  alpha, previous_alpha;
+    CellVector  alpha, previous_alpha, substep_start;
     NodalVector smoothed, diffused, curvature, level_set; // ghosted
     NodalVector previous_smoothed;                        // before the step, ghosted
     NodalVector lumped_mass;                              // owned

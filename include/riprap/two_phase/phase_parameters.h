@@ -41,11 +41,16 @@ namespace riprap {
     std::string              inflow_water_fraction = "0";
     double                   compression           = 1;
     double                   max_courant           = 0.5;
-    double                   smoothing_cells       = 2;
-    double                   contact_angle = 90; ///< degrees, measured in the water
+    /// Transport steps per flow step, at most; each within max_courant.
+    unsigned int max_substeps    = 1;
+    double       smoothing_cells = 2;
+    double       contact_angle   = 90; ///< degrees, measured in the water
     /// The momentum's mass and convection take the density from alpha_s (continuous)
     /// rather than from the cell's alpha_1; gravity always from alpha_1.
     bool nodal_momentum_density = true;
+    /// With the nodal density: how the drag of the energy-consistent form is limited,
+    /// "domain", "cell" or "none" (FluidCoefficients::DragLimit).
+    std::string momentum_drag = "cell";
   };
 
   /// Whether a point lies in the initial water.
