@@ -849,10 +849,17 @@ namespace riprap {
                 variable_density ? 0.5 * (rho + values.previous_density[q]) : rho;
               const Tensor<1, dim> transport  = mass * advecting[q];
               const Tensor<1, dim> convection = transport * JxW;
-              const double         reaction_density =
+              // With the domain's share, a point where the form without drag would more
+              // than double its kinetic energy in the step, dt R > rho_m (air next to
+              // the surface), keeps the drag beyond that.
+              const double point_share =
+                drag_limit == DragLimit::domain && mass_residual[q] > 0
+                  ? std::max(drag_share, 1 - mass * mass_coefficient / mass_residual[q])
+                  : drag_share;
+              const double reaction_density =
                 mass * mass_coefficient +
                 (variable_density ? 0 : 0.5 * rho * advecting_divergence[q]) +
-                (balances_mass ? 0.5 * (drag_share * std::max(mass_residual[q], 0.0) -
+                (balances_mass ? 0.5 * (point_share * std::max(mass_residual[q], 0.0) -
                                         mass_residual[q])
                                : 0) +
                 values.penalty[q];

@@ -107,8 +107,9 @@ namespace riprap {
       "the points; doc/method.md): 'cell' the share that keeps each cell's kinetic "
       "energy from growing (robust; slows a surge front by an amount that does not "
       "vanish with h), 'domain' the share that keeps the whole domain's from growing "
-      "(from the step before; the front of interFoam, but faster air where the liquid "
-      "is viscous), 'none' the advective form (not energy-stable).");
+      "(from the step before), and at each point what keeps its energy from doubling "
+      "in the step (the front of interFoam, but faster air), 'none' the advective "
+      "form (not energy-stable).");
   }
 
   void PhaseParameters::parse_parameters(const ParameterFile &file,

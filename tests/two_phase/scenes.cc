@@ -10,6 +10,23 @@
 #include <iomanip>
 #include <sstream>
 
+namespace {
+  /// The dam break to t = 0.06 s at @p max_cfl, with @p phases settings added.
+  std::string dam_break_scene(const std::string &max_cfl, const std::string &phases)
+  {
+    return R"(
+set dimension = 2
+subsection simulation
+  set end time = 0.06
+  set max cfl = )" +
+           max_cfl + R"(
+  set initial time step = 1e-4
+end
+)" + riprap_tests::dam_break_tank("32, 20") +
+           "subsection phases\n" + phases + "end\n";
+  }
+} // namespace
+
 int main(int argc, char **argv)
 {
   riprap_tests::Harness harness(argc, argv);
@@ -26,15 +43,7 @@ end
                   single.scene.phase_field() == nullptr);
   }
 
-  riprap_tests::SceneRun<2> dam_break(R"(
-set dimension = 2
-subsection simulation
-  set end time = 0.06
-  set max cfl = 0.5
-  set initial time step = 1e-4
-end
-)" + riprap_tests::dam_break_tank("32, 20"),
-                                      "dam_break");
+  riprap_tests::SceneRun<2> dam_break(dam_break_scene("0.5", ""), "dam_break");
   const auto               *phase = dam_break.scene.phase_field();
   harness.check("a two-phase scene has a phase field", phase != nullptr);
   const auto        &series = dam_break.scene.time_series();
@@ -56,19 +65,7 @@ end
 
   // (3) Four times the flow's step with two transport steps in each: the transport stays
   // within its Courant number, bounded and conservative, and the flow close to (2).
-  riprap_tests::SceneRun<2> substepped(R"(
-set dimension = 2
-subsection simulation
-  set end time = 0.06
-  set max cfl = 2
-  set initial time step = 1e-4
-end
-)" + riprap_tests::dam_break_tank("32, 20") +
-                                         R"(
-subsection phases
-  set max substeps = 2
-end
-)",
+  riprap_tests::SceneRun<2> substepped(dam_break_scene("2", "  set max substeps = 2\n"),
                                        "dam_break_substeps");
   const auto               &substep_phase = substepped.scene.phase_field()->diagnostics();
   const auto               &substep_series = substepped.scene.time_series();
@@ -95,21 +92,9 @@ end
 
   // (4) The drag limited over the whole domain rather than per cell: less of it, so
   // more kinetic energy, but not much more this early.
-  riprap_tests::SceneRun<2> domain_drag(R"(
-set dimension = 2
-subsection simulation
-  set end time = 0.06
-  set max cfl = 0.5
-  set initial time step = 1e-4
-end
-)" + riprap_tests::dam_break_tank("32, 20") +
-                                          R"(
-subsection phases
-  set momentum drag = domain
-end
-)",
-                                        "dam_break_domain_drag");
-  const auto               &shares = domain_drag.scene.time_series().column("drag_share");
+  riprap_tests::SceneRun<2> domain_drag(
+    dam_break_scene("0.5", "  set momentum drag = domain\n"), "dam_break_domain_drag");
+  const auto  &shares        = domain_drag.scene.time_series().column("drag_share");
   const double domain_energy = domain_drag.scene.fluid().diagnostics().kinetic_energy;
   harness.log("domain drag: kinetic energy " + std::to_string(domain_energy) +
               ", largest share " +

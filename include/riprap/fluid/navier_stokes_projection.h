@@ -222,14 +222,14 @@ namespace riprap {
 
     // History of the scheme: steps taken, previous step, and dt / a0 of the steps
     // that produced the two stored pressure increments.
-    unsigned int steps_taken = 0;
-    double       previous_dt = 0;
+    unsigned int steps_taken         = 0;
+    double       previous_dt         = 0;
+    double       increment_scale     = 0;
+    double       old_increment_scale = 0;
+    double       current_time        = 0;
     /// The drag share that kept the domain's kinetic energy from growing at the last
     /// momentum step (FluidCoefficients::DragLimit::domain), used at the next.
-    double domain_drag_share   = 0;
-    double increment_scale     = 0;
-    double old_increment_scale = 0;
-    double current_time        = 0;
+    double domain_drag_share = 0;
 
     Diagnostics current_diagnostics;
 
