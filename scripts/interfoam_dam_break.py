@@ -161,7 +161,6 @@ def read_internal_field(path):
             for v in re.findall(r"\(([^()]*)\)", values)]
 
 
-
 def run(case, ranks, environment):
     """Mesh, initial water and interFoam on the written case; interFoam's wall time."""
     def tool(command, log):

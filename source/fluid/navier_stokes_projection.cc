@@ -29,6 +29,13 @@ namespace riprap {
   using namespace dealii;
 
   namespace {
+    /// The share s of the drag where R > 0 that makes the growth G of the kinetic
+    /// energy (from the points with R > 0) no more than the decay D: (1 - s) G <= D.
+    double energy_neutral_share(const double growth, const double decay)
+    {
+      return growth > 0 ? std::max(0.0, 1 - decay / growth) : 0;
+    }
+
     /// Vorticity from the velocity gradient: a scalar in 2D, a vector in 3D.
     template <int dim>
     class VorticityPostprocessor : public DataPostprocessor<dim>
@@ -659,7 +666,6 @@ namespace riprap {
     const double forward = variable_density ? 0.5 : 1, backward = 1 - forward;
     // With a continuous density the mass balance at the points decides the drag of the
     // energy-consistent form (below).
-    using DragLimit          = typename FluidCoefficients<dim>::DragLimit;
     const bool balances_mass = variable_density && coefficients->continuous_density();
     const DragLimit drag_limit =
       balances_mass ? coefficients->drag_limit() : DragLimit::none;
@@ -817,7 +823,7 @@ namespace riprap {
                   (rate > 0 ? growth : decay) += std::abs(rate);
                 }
               if (drag_limit == DragLimit::cell)
-                drag_share = growth > 0 ? std::max(0.0, 1 - decay / growth) : 0;
+                drag_share = energy_neutral_share(growth, decay);
               else if (drag_limit == DragLimit::domain)
                 {
                   drag_share = domain_drag_share;
@@ -1106,7 +1112,7 @@ namespace riprap {
       {
         const double growth = Utilities::MPI::sum(domain_growth, communicator);
         const double decay  = Utilities::MPI::sum(domain_decay, communicator);
-        domain_drag_share   = growth > 0 ? std::max(0.0, 1 - decay / growth) : 0;
+        domain_drag_share   = energy_neutral_share(growth, decay);
       }
   }
 

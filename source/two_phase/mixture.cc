@@ -81,12 +81,9 @@ namespace riprap {
   }
 
   template <int dim>
-  typename FluidCoefficients<dim>::DragLimit Mixture<dim>::drag_limit() const
+  DragLimit Mixture<dim>::drag_limit() const
   {
-    using DragLimit = typename FluidCoefficients<dim>::DragLimit;
-    return parameters.momentum_drag == "cell"     ? DragLimit::cell
-           : parameters.momentum_drag == "domain" ? DragLimit::domain
-                                                  : DragLimit::none;
+    return parameters.momentum_drag;
   }
 
   template <int dim>

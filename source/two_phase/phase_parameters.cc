@@ -130,7 +130,10 @@ namespace riprap {
     contact_angle          = prm.get_double("contact angle");
     smoothing_cells        = prm.get_double("interface smoothing");
     nodal_momentum_density = prm.get("momentum density") == "nodal";
-    momentum_drag          = prm.get("momentum drag");
+    const std::string drag = prm.get("momentum drag");
+    momentum_drag          = drag == "domain" ? DragLimit::domain
+                             : drag == "none" ? DragLimit::none
+                                              : DragLimit::cell;
 
     inflow_water_fraction = prm.get("inflow water fraction");
     check_function(file, "phases/inflow water fraction", inflow_water_fraction, dim, 1);

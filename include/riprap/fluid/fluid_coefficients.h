@@ -1,5 +1,7 @@
 #pragma once
 
+#include <riprap/fluid/drag_limit.h>
+
 #include <deal.II/base/function.h>
 #include <deal.II/base/point.h>
 #include <deal.II/base/quadrature.h>
@@ -75,17 +77,8 @@ namespace riprap {
       return false;
     }
 
-    /// With a continuous density, how much of the drag R/2 u of the energy-consistent
-    /// form (R the mass balance at the points) the momentum step keeps where R > 0:
-    /// the share that lets no cell's kinetic energy grow, the share that lets the whole
-    /// domain's not grow (found at one step, used at the next) and no point's double
-    /// in the step, or none (the advective form).
-    enum class DragLimit
-    {
-      cell,
-      domain,
-      none
-    };
+    /// With a continuous density: how the drag of the energy-consistent form is
+    /// limited.
     virtual DragLimit drag_limit() const
     {
       return DragLimit::cell;

@@ -228,7 +228,7 @@ namespace riprap {
     double       old_increment_scale = 0;
     double       current_time        = 0;
     /// The drag share that kept the domain's kinetic energy from growing at the last
-    /// momentum step (FluidCoefficients::DragLimit::domain), used at the next.
+    /// momentum step (DragLimit::domain), used at the next.
     double domain_drag_share = 0;
 
     Diagnostics current_diagnostics;

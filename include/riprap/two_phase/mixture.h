@@ -41,11 +41,11 @@ namespace riprap {
                   double                                   time,
                   typename FluidCoefficients<dim>::Values &values) const override;
 
-    double                                     reference_density() const override;
-    bool                                       uniform_viscosity() const override;
-    bool                                       uniform_density() const override;
-    bool                                       continuous_density() const override;
-    typename FluidCoefficients<dim>::DragLimit drag_limit() const override;
+    double    reference_density() const override;
+    bool      uniform_viscosity() const override;
+    bool      uniform_density() const override;
+    bool      continuous_density() const override;
+    DragLimit drag_limit() const override;
 
   private:
     const PhaseField<dim>                        &phase;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <riprap/core/parameter_file.h>
+#include <riprap/fluid/drag_limit.h>
 
 #include <deal.II/base/point.h>
 
@@ -48,9 +49,8 @@ namespace riprap {
     /// The momentum's mass and convection take the density from alpha_s (continuous)
     /// rather than from the cell's alpha_1; gravity always from alpha_1.
     bool nodal_momentum_density = true;
-    /// With the nodal density: how the drag of the energy-consistent form is limited,
-    /// "domain", "cell" or "none" (FluidCoefficients::DragLimit).
-    std::string momentum_drag = "cell";
+    /// With the nodal density: how the drag of the energy-consistent form is limited.
+    DragLimit momentum_drag = DragLimit::cell;
   };
 
   /// Whether a point lies in the initial water.
