@@ -74,8 +74,8 @@ namespace riprap {
       "Largest artificial viscosity c_max: nu = min(c_max h |u|, c_E h^2 |R| / "
       "|u|_max^2) per cell with R the residual of the kinetic energy equation "
       "(Guermond, Pasquetti & Popov 2011), h the node spacing; it damps grid-scale "
-      "noise of under-resolved convection, and near no-slip walls it slows a surge "
-      "(doc/method.md); 0: none.");
+      "noise of under-resolved convection (the shear of walls at high Reynolds "
+      "numbers) and stays out of the walls' terms (doc/method.md); 0: none.");
     prm.declare_entry(
       "entropy residual factor", "1", Double(0), "c_E of the entropy viscosity.");
     prm.declare_entry(

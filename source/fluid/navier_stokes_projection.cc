@@ -988,9 +988,11 @@ namespace riprap {
                   const double degree = velocity_fe.degree;
                   for (const unsigned int q : wall_values.quadrature_point_indices())
                     {
-                      const double mu =
-                        face_coefficients.viscosity[q] +
-                        face_coefficients.density[q] * artificial_viscosity;
+                      // The fluid's viscosity only: the artificial one is there
+                      // to damp grid-scale noise in the volume, and at the wall it
+                      // would add its own wall drag (rho nu_E through the penalty)
+                      // and hold back a surge; its traction there is left free.
+                      const double mu  = face_coefficients.viscosity[q];
                       const double JxW = wall_values.JxW(q);
                       const double penalty =
                         parameters.wall_penalty * degree * degree * mu / normal_size;

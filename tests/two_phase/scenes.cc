@@ -3,7 +3,7 @@
 // top) give the same water volume and kinetic energy on one and on two
 // MPI ranks; the same expected output, rounded to 7 digits, serves both rank counts.
 // (3) The dam break with two transport steps per flow step, (4) with the drag limited
-// over the domain.
+// over the domain, (5) with the entropy viscosity.
 #include "../riprap_tests.h"
 
 #include <algorithm>
@@ -11,8 +11,11 @@
 #include <sstream>
 
 namespace {
-  /// The dam break to t = 0.06 s at @p max_cfl, with @p phases settings added.
-  std::string dam_break_scene(const std::string &max_cfl, const std::string &phases)
+  /// The dam break to t = 0.06 s at @p max_cfl, with @p phases settings and then
+  /// @p other_subsections added.
+  std::string dam_break_scene(const std::string &max_cfl,
+                              const std::string &phases,
+                              const std::string &other_subsections = "")
   {
     return R"(
 set dimension = 2
@@ -23,7 +26,7 @@ subsection simulation
   set initial time step = 1e-4
 end
 )" + riprap_tests::dam_break_tank("32, 20") +
-           "subsection phases\n" + phases + "end\n";
+           "subsection phases\n" + phases + "end\n" + other_subsections;
   }
 } // namespace
 
@@ -106,5 +109,24 @@ end
   harness.check("domain drag: the water volume is conserved to 1e-12",
                 std::abs(domain_drag.scene.phase_field()->diagnostics().water_volume -
                          0.005) < 1e-12 * 0.005);
+
+  // (5) The entropy viscosity damps grid-scale noise in the volume and stays out of the
+  // walls' Nitsche terms: there its penalty, of order rho nu_E / h, held the water at
+  // the floor (4.3 % less kinetic energy at 0.06 s, the front 1.3 mm behind; now 0.5 %
+  // and 0.03 mm; doc/method.md, "What grows into the jets").
+  riprap_tests::SceneRun<2> entropy(
+    dam_break_scene("0.5", "", "subsection fluid\n  set entropy viscosity = 0.02\nend\n"),
+    "dam_break_entropy_viscosity");
+  const double entropy_energy = entropy.scene.fluid().diagnostics().kinetic_energy;
+  const double entropy_front_shift =
+    entropy.scene.time_series().column("water_front").back() -
+    series.column("water_front").back();
+  harness.log("entropy viscosity: kinetic energy " + std::to_string(entropy_energy) +
+              ", front " + std::to_string(1000 * entropy_front_shift) +
+              " mm from the run without");
+  harness.check("the entropy viscosity takes less than 1.5 % of the kinetic energy",
+                entropy_energy < energy && entropy_energy > 0.985 * energy);
+  harness.check("the entropy viscosity moves the front by less than 0.5 mm",
+                std::abs(entropy_front_shift) < 5e-4);
   return 0;
 }
