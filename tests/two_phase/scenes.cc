@@ -11,11 +11,10 @@
 #include <sstream>
 
 namespace {
-  /// The dam break to t = 0.06 s at @p max_cfl, with @p phases settings and then
-  /// @p other_subsections added.
+  /// The dam break to t = 0.06 s at @p max_cfl, with @p subsections added (settings
+  /// beyond the tank's).
   std::string dam_break_scene(const std::string &max_cfl,
-                              const std::string &phases,
-                              const std::string &other_subsections = "")
+                              const std::string &subsections = "")
   {
     return R"(
 set dimension = 2
@@ -26,7 +25,7 @@ subsection simulation
   set initial time step = 1e-4
 end
 )" + riprap_tests::dam_break_tank("32, 20") +
-           "subsection phases\n" + phases + "end\n" + other_subsections;
+           subsections;
   }
 } // namespace
 
@@ -46,7 +45,7 @@ end
                   single.scene.phase_field() == nullptr);
   }
 
-  riprap_tests::SceneRun<2> dam_break(dam_break_scene("0.5", ""), "dam_break");
+  riprap_tests::SceneRun<2> dam_break(dam_break_scene("0.5"), "dam_break");
   const auto               *phase = dam_break.scene.phase_field();
   harness.check("a two-phase scene has a phase field", phase != nullptr);
   const auto        &series = dam_break.scene.time_series();
@@ -68,13 +67,14 @@ end
 
   // (3) Four times the flow's step with two transport steps in each: the transport stays
   // within its Courant number, bounded and conservative, and the flow close to (2).
-  riprap_tests::SceneRun<2> substepped(dam_break_scene("2", "  set max substeps = 2\n"),
-                                       "dam_break_substeps");
-  const auto               &substep_phase = substepped.scene.phase_field()->diagnostics();
-  const auto               &substep_series = substepped.scene.time_series();
-  const auto               &substeps       = substep_series.column("phase_substeps");
-  const auto               &courant        = substep_series.column("phase_courant");
-  const double              energy = dam_break.scene.fluid().diagnostics().kinetic_energy;
+  riprap_tests::SceneRun<2> substepped(
+    dam_break_scene("2", "subsection phases\n  set max substeps = 2\nend\n"),
+    "dam_break_substeps");
+  const auto  &substep_phase  = substepped.scene.phase_field()->diagnostics();
+  const auto  &substep_series = substepped.scene.time_series();
+  const auto  &substeps       = substep_series.column("phase_substeps");
+  const auto  &courant        = substep_series.column("phase_courant");
+  const double energy         = dam_break.scene.fluid().diagnostics().kinetic_energy;
   const double substep_energy = substepped.scene.fluid().diagnostics().kinetic_energy;
   harness.log("substeps: " + std::to_string(substep_series.n_rows()) + " rows, " +
               std::to_string(std::count(substeps.begin(), substeps.end(), 2.0)) +
@@ -96,7 +96,8 @@ end
   // (4) The drag limited over the whole domain rather than per cell: less of it, so
   // more kinetic energy, but not much more this early.
   riprap_tests::SceneRun<2> domain_drag(
-    dam_break_scene("0.5", "  set momentum drag = domain\n"), "dam_break_domain_drag");
+    dam_break_scene("0.5", "subsection phases\n  set momentum drag = domain\nend\n"),
+    "dam_break_domain_drag");
   const auto  &shares        = domain_drag.scene.time_series().column("drag_share");
   const double domain_energy = domain_drag.scene.fluid().diagnostics().kinetic_energy;
   harness.log("domain drag: kinetic energy " + std::to_string(domain_energy) +
@@ -115,7 +116,7 @@ end
   // the floor (4.3 % less kinetic energy at 0.06 s, the front 1.3 mm behind; now 0.5 %
   // and 0.03 mm; doc/method.md, "What grows into the jets").
   riprap_tests::SceneRun<2> entropy(
-    dam_break_scene("0.5", "", "subsection fluid\n  set entropy viscosity = 0.02\nend\n"),
+    dam_break_scene("0.5", "subsection fluid\n  set entropy viscosity = 0.02\nend\n"),
     "dam_break_entropy_viscosity");
   const double entropy_energy = entropy.scene.fluid().diagnostics().kinetic_energy;
   const double entropy_front_shift =
