@@ -240,6 +240,8 @@ namespace riprap {
     pressure_owned = pressure_dofs.locally_owned_dofs();
     DoFTools::extract_locally_relevant_dofs(velocity_dofs, velocity_relevant);
     DoFTools::extract_locally_relevant_dofs(pressure_dofs, pressure_relevant);
+    velocity_layout.reinit(velocity_owned, velocity_relevant, communicator);
+    pressure_layout.reinit(pressure_owned, pressure_relevant, communicator);
 
     const auto make_hanging = [&](const DoFHandler<dim>     &dofs,
                                   const IndexSet            &relevant,
@@ -311,7 +313,7 @@ namespace riprap {
                                   velocity_fe.degree + 1,
                                   face_term_ids);
         momentum_matrix.clear();
-        momentum_diagonal.reinit(velocity_owned, communicator);
+        velocity_layout.make_owned(momentum_diagonal);
       }
     else
       {
@@ -348,25 +350,25 @@ namespace riprap {
                           &extrapolated_velocity,
                           &initial_guess,
                           &momentum_rhs})
-      owned->reinit(velocity_owned, communicator);
+      velocity_layout.make_owned(*owned);
     for (Vector *ghosted : {&velocity_old_ghosted,
                             &velocity_older_ghosted,
                             &velocity_rate_ghosted,
                             &extrapolated_velocity_ghosted,
                             &velocity_history_ghosted})
-      ghosted->reinit(velocity_owned, velocity_relevant, communicator);
+      velocity_layout.make_ghosted(*ghosted);
     for (Vector *owned : {&pressure_old,
                           &increment_old,
                           &increment_older,
                           &divergence_rhs,
                           &rotational_rhs,
                           &unit_integrals})
-      owned->reinit(pressure_owned, communicator);
+      pressure_layout.make_owned(*owned);
     for (Vector *ghosted : {&pressure_old_ghosted,
                             &increment_old_ghosted,
                             &increment_older_ghosted,
                             &pressure_predictor_ghosted})
-      ghosted->reinit(pressure_owned, pressure_relevant, communicator);
+      pressure_layout.make_ghosted(*ghosted);
 
     domain_volume = GridTools::volume(triangulation, mapping);
     assemble_pressure_operators();
@@ -463,12 +465,12 @@ namespace riprap {
   template <int dim>
   void NavierStokesProjection<dim>::update_ghosts()
   {
-    velocity_old_ghosted    = velocity_old;
-    velocity_older_ghosted  = velocity_older;
-    velocity_rate_ghosted   = velocity_rate;
-    pressure_old_ghosted    = pressure_old;
-    increment_old_ghosted   = increment_old;
-    increment_older_ghosted = increment_older;
+    velocity_layout.copy_with_ghosts(velocity_old, velocity_old_ghosted);
+    velocity_layout.copy_with_ghosts(velocity_older, velocity_older_ghosted);
+    velocity_layout.copy_with_ghosts(velocity_rate, velocity_rate_ghosted);
+    pressure_layout.copy_with_ghosts(pressure_old, pressure_old_ghosted);
+    pressure_layout.copy_with_ghosts(increment_old, increment_old_ghosted);
+    pressure_layout.copy_with_ghosts(increment_older, increment_older_ghosted);
   }
 
   template <int dim>
@@ -496,13 +498,14 @@ namespace riprap {
     initial_guess = velocity_old;
     if (steps_taken > 0)
       initial_guess.sadd(1 + dt / previous_dt, -dt / previous_dt, velocity_older);
-    extrapolated_velocity         = extrapolation > 0 ? initial_guess : velocity_old;
-    extrapolated_velocity_ghosted = extrapolated_velocity;
-    velocity_rate                 = velocity_old;
+    extrapolated_velocity = extrapolation > 0 ? initial_guess : velocity_old;
+    velocity_layout.copy_with_ghosts(extrapolated_velocity,
+                                     extrapolated_velocity_ghosted);
+    velocity_rate = velocity_old;
     velocity_rate.sadd(-a1 / dt, -a2 / dt, velocity_older);
     // The matrix-free assembly reads the history from the operator's layout.
     if (!uses_momentum_operator())
-      velocity_history_ghosted = velocity_rate;
+      velocity_layout.copy_with_ghosts(velocity_rate, velocity_history_ghosted);
 
     // p# = p^n + the pressure gradients that the BDF history of the projected
     // velocity would have carried: -(a1 / dt) dt_n/a0_n phi^n - (a2 / dt) ... phi^(n-1).
@@ -510,7 +513,7 @@ namespace riprap {
       Vector predictor = pressure_old;
       predictor.add(-a1 / dt * increment_scale, increment_old);
       predictor.add(-a2 / dt * old_increment_scale, increment_older);
-      pressure_predictor_ghosted = predictor;
+      pressure_layout.copy_with_ghosts(predictor, pressure_predictor_ghosted);
     }
 
     statistics.drag_share = domain_drag_share;
@@ -527,7 +530,8 @@ namespace riprap {
     }
 
     // Pressure increment: -lap phi = -(a0 chi / dt) div u.
-    Vector increment(pressure_owned, communicator);
+    Vector increment;
+    pressure_layout.make_owned(increment);
     {
       TimerOutput::Scope scope(timer, "fluid: pressure");
       assemble_divergence(-a0 * coefficients->reference_density() / dt);
@@ -550,7 +554,7 @@ namespace riprap {
           check_convergence(control, "the pressure Poisson solve");
           statistics.pressure_iterations = control.last_step();
         }
-      increment_constraints.distribute(increment);
+      pressure_layout.distribute(increment_constraints, increment);
     }
 
     // p^(n+1) = p^n + phi [- Pi(mu div u)].
@@ -559,13 +563,14 @@ namespace riprap {
       pressure_old += increment;
       if (parameters.rotational && rotational_rhs.l2_norm() > 0)
         {
-          Vector           correction(pressure_owned, communicator);
+          Vector correction;
+          pressure_layout.make_owned(correction);
           SolverControl    control(parameters.max_linear_iterations,
                                 parameters.linear_tolerance * rotational_rhs.l2_norm());
           SolverCG<Vector> cg(control);
           cg.solve(pressure_mass, correction, rotational_rhs, mass_preconditioner);
           check_convergence(control, "the rotational correction");
-          pressure_constraints.distribute(correction);
+          pressure_layout.distribute(pressure_constraints, correction);
           pressure_old -= correction;
           statistics.projection_iterations = control.last_step();
         }
@@ -727,7 +732,6 @@ namespace riprap {
     if (without_matrix)
       {
         momentum_operator->set_convection_split(forward);
-        momentum_diagonal = 0;
         copy_to_operator_field(
           *momentum_operator, extrapolated_velocity, extrapolated_field);
         copy_to_operator_field(*momentum_operator, velocity_rate, history_field);
@@ -766,7 +770,11 @@ namespace riprap {
         }
     };
 
-    momentum_rhs = 0;
+    // The sums over the cells, with their off-process entries (VectorLayout).
+    VectorLayout::AssemblyVector rhs_sum, diagonal_sum;
+    velocity_layout.make_assembly(rhs_sum);
+    if (without_matrix)
+      velocity_layout.make_assembly(diagonal_sum);
     for (const auto &cell : velocity_dofs.active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -1088,9 +1096,9 @@ namespace riprap {
                   local_diagonal(dofs_of[b][c]) =
                     base_diagonal[b] + (grad_div ? directional_diagonal[c][b] : 0.0);
               velocity_constraints.distribute_local_to_global(
-                local_rhs, dof_indices, momentum_rhs);
+                local_rhs, dof_indices, rhs_sum);
               velocity_constraints.distribute_local_to_global(
-                local_diagonal, dof_indices, momentum_diagonal);
+                local_diagonal, dof_indices, diagonal_sum);
               continue;
             }
 
@@ -1103,13 +1111,13 @@ namespace riprap {
                   (grad_div ? directional_penalty[c](std::min(i, j), std::max(i, j))
                             : 0.0);
           velocity_constraints.distribute_local_to_global(
-            local_matrix, local_rhs, dof_indices, momentum_matrix, momentum_rhs);
+            local_matrix, local_rhs, dof_indices, momentum_matrix, rhs_sum);
         }
     if (without_matrix)
-      momentum_diagonal.compress(VectorOperation::add);
+      velocity_layout.finish_assembly(diagonal_sum, momentum_diagonal);
     else
       momentum_matrix.compress(VectorOperation::add);
-    momentum_rhs.compress(VectorOperation::add);
+    velocity_layout.finish_assembly(rhs_sum, momentum_rhs);
     if (drag_limit == DragLimit::domain)
       {
         const double growth = Utilities::MPI::sum(domain_growth, communicator);
@@ -1207,7 +1215,7 @@ namespace riprap {
     last_momentum_iterations = control.last_step();
     iterations_after_preconditioner_build =
       std::min(iterations_after_preconditioner_build, control.last_step());
-    velocity_constraints.distribute(velocity_new);
+    velocity_layout.distribute(velocity_constraints, velocity_new);
     return control.last_step();
   }
 
@@ -1222,7 +1230,8 @@ namespace riprap {
     to_operator(momentum_rhs, rhs);
     if (velocity_constraints.has_inhomogeneities())
       {
-        Vector constrained_values(velocity_owned, communicator);
+        Vector constrained_values;
+        velocity_layout.make_owned(constrained_values);
         velocity_constraints.distribute(constrained_values);
         OperatorVector constrained;
         to_operator(constrained_values, constrained);
@@ -1246,7 +1255,7 @@ namespace riprap {
       .solve(*momentum_operator, solution, rhs, jacobi);
     check_convergence(control, "the momentum solve");
     std::copy(solution.begin(), solution.end(), velocity_new.begin());
-    velocity_constraints.distribute(velocity_new);
+    velocity_layout.distribute(velocity_constraints, velocity_new);
     return control.last_step();
   }
 
@@ -1266,8 +1275,7 @@ namespace riprap {
       }
     else
       {
-        velocity_ghosted.reinit(velocity_owned, velocity_relevant, communicator);
-        velocity_ghosted = velocity_new;
+        velocity_layout.copy_with_ghosts(velocity_new, velocity_ghosted);
       }
     FEValues<dim> fe_values(
       mapping, velocity_fe, quadrature, update_values | update_gradients);
@@ -1297,8 +1305,9 @@ namespace riprap {
 
     double energy = 0, divergence_squared = 0, total_divergence = 0, cfl_rate = 0,
            largest_speed = 0;
-    divergence_rhs       = 0;
-    rotational_rhs       = 0;
+    VectorLayout::AssemblyVector divergence_sum, rotational_sum;
+    pressure_layout.make_assembly(divergence_sum);
+    pressure_layout.make_assembly(rotational_sum);
     if (variable_density)
       density_laplace = 0;
     for (const auto &cell : velocity_dofs.active_cell_iterators())
@@ -1357,15 +1366,15 @@ namespace riprap {
 
           pressure_cell->get_dof_indices(dof_indices);
           increment_constraints.distribute_local_to_global(
-            local_divergence, dof_indices, divergence_rhs);
+            local_divergence, dof_indices, divergence_sum);
           pressure_constraints.distribute_local_to_global(
-            local_rotational, dof_indices, rotational_rhs);
+            local_rotational, dof_indices, rotational_sum);
           if (variable_density)
             increment_constraints.distribute_local_to_global(
               local_laplace, dof_indices, density_laplace);
         }
-    divergence_rhs.compress(VectorOperation::add);
-    rotational_rhs.compress(VectorOperation::add);
+    pressure_layout.finish_assembly(divergence_sum, divergence_rhs);
+    pressure_layout.finish_assembly(rotational_sum, rotational_rhs);
     if (variable_density)
       density_laplace.compress(VectorOperation::add);
 

@@ -7,6 +7,8 @@
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/trilinos_sparsity_pattern.h>
 
+#include <algorithm>
+
 namespace riprap {
   using namespace dealii;
 
@@ -86,6 +88,8 @@ namespace riprap {
     amg.higher_order_elements = false;
     amg.smoother_sweeps       = 2;
     preconditioner.initialize(laplacian, amg);
+    divergence_rhs.reinit(partition.locally_owned_range(), communicator);
+    potential.reinit(divergence_rhs);
   }
 
   template <int dim>
@@ -125,22 +129,18 @@ namespace riprap {
           divergence[face.second] -= sum;
       }
 
-    TrilinosWrappers::MPI::Vector rhs(partition.locally_owned_range(), communicator);
-    TrilinosWrappers::MPI::Vector potential(partition.locally_owned_range(),
-                                            communicator);
-    for (unsigned int i = 0; i < faces.n_owned; ++i)
-      rhs[partition.local_to_global(i)] = divergence[i];
-    rhs.compress(VectorOperation::insert);
-    const double norm = rhs.l2_norm();
+    // Both vectors hold the owned cells in the partitioner's order.
+    std::copy(divergence.begin(), divergence.end(), divergence_rhs.begin());
+    const double norm = divergence_rhs.l2_norm();
     if (norm == 0)
       return 0;
+    potential = 0;
     SolverControl                           control(1000, tolerance * norm);
     SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
-    cg.solve(laplacian, potential, rhs, preconditioner);
+    cg.solve(laplacian, potential, divergence_rhs, preconditioner);
 
     LinearAlgebra::distributed::Vector<double> psi(faces.partitioner);
-    for (unsigned int i = 0; i < faces.n_owned; ++i)
-      psi.local_element(i) = potential[partition.local_to_global(i)];
+    std::copy(potential.begin(), potential.end(), psi.begin());
     psi.update_ghost_values();
     for (unsigned int k = 0; k < faces.faces.size(); ++k)
       {

@@ -55,12 +55,11 @@ namespace riprap {
     nodal_constraints.reinit(nodal_relevant);
     DoFTools::make_hanging_node_constraints(nodal_dofs, nodal_constraints);
     nodal_constraints.close();
-    smoothed.reinit(nodal_owned, nodal_relevant, communicator);
-    previous_smoothed.reinit(nodal_owned, nodal_relevant, communicator);
-    diffused.reinit(nodal_owned, nodal_relevant, communicator);
-    curvature.reinit(nodal_owned, nodal_relevant, communicator);
-    level_set.reinit(nodal_owned, nodal_relevant, communicator);
-    lumped_mass.reinit(nodal_owned, communicator);
+    nodal_layout.reinit(nodal_owned, nodal_relevant, communicator);
+    for (NodalVector *ghosted :
+         {&smoothed, &previous_smoothed, &diffused, &curvature, &level_set})
+      nodal_layout.make_ghosted(*ghosted);
+    nodal_layout.make_owned(lumped_mass);
 
     evaluators.clear();
 
@@ -488,22 +487,29 @@ namespace riprap {
     const unsigned int                   n_dofs = nodal_fe.n_dofs_per_cell();
     std::vector<types::global_dof_index> dof_indices(n_dofs);
     dealii::Vector<double>               local(n_dofs);
+    // The owned values of the layout's vectors, in the order of nodal_owned.
     const auto divide_by_mass = [&](NodalVector &sums, NodalVector &result) {
-      sums.compress(VectorOperation::add);
+      auto mass = lumped_mass.begin();
+      auto sum  = sums.begin();
       for (const auto i : nodal_owned)
-        if (!nodal_constraints.is_constrained(i))
-          sums[i] /= lumped_mass[i];
-      sums.compress(VectorOperation::insert);
-      nodal_constraints.distribute(sums);
-      result = sums;
+        {
+          if (!nodal_constraints.is_constrained(i))
+            *sum /= *mass;
+          ++sum;
+          ++mass;
+        }
+      nodal_layout.distribute(nodal_constraints, sums);
+      nodal_layout.copy_with_ghosts(sums, result);
     };
+    NodalVector diffused_owned;
 
     // alpha_s: volume-weighted average of the cells around each node.
     {
       const QGauss<dim> quadrature(2);
       FEValues<dim>     values(
         mapping, nodal_fe, quadrature, update_values | update_JxW_values);
-      NodalVector sums(nodal_owned, communicator);
+      VectorLayout::AssemblyVector sums;
+      nodal_layout.make_assembly(sums);
       for (const auto &cell : nodal_dofs.active_cell_iterators())
         if (cell->is_locally_owned())
           {
@@ -516,14 +522,15 @@ namespace riprap {
             cell->get_dof_indices(dof_indices);
             nodal_constraints.distribute_local_to_global(local, dof_indices, sums);
           }
-      sums.compress(VectorOperation::add);
-      NodalVector           solution(nodal_owned, communicator);
-      SolverControl         control(1000, 1e-10 * sums.l2_norm());
+      NodalVector rhs;
+      nodal_layout.finish_assembly(sums, rhs);
+      nodal_layout.make_owned(diffused_owned);
+      SolverControl         control(1000, 1e-10 * rhs.l2_norm());
       SolverCG<NodalVector> cg(control);
-      cg.solve(smoothing_matrix, solution, sums, smoothing_preconditioner);
-      nodal_constraints.distribute(solution);
-      diffused = solution;
-      divide_by_mass(sums, smoothed);
+      cg.solve(smoothing_matrix, diffused_owned, rhs, smoothing_preconditioner);
+      nodal_layout.distribute(nodal_constraints, diffused_owned);
+      nodal_layout.copy_with_ghosts(diffused_owned, diffused);
+      divide_by_mass(rhs, smoothed);
     }
 
     // kappa = -div n, tested: (kappa, w) = (n, grad w) - <n.nu, w>, lumped; only
@@ -547,7 +554,8 @@ namespace riprap {
           std::cos(phase_parameters.contact_angle * numbers::PI / 180);
         std::vector<Tensor<1, dim>> gradient(quadrature.size()),
           face_gradient(face_quadrature.size());
-        NodalVector sums(nodal_owned, communicator);
+        VectorLayout::AssemblyVector sums;
+        nodal_layout.make_assembly(sums);
         for (const auto &cell : nodal_dofs.active_cell_iterators())
           if (cell->is_locally_owned())
             {
@@ -585,21 +593,24 @@ namespace riprap {
               cell->get_dof_indices(dof_indices);
               nodal_constraints.distribute_local_to_global(local, dof_indices, sums);
             }
-        divide_by_mass(sums, curvature);
+        NodalVector owned_sums;
+        nodal_layout.finish_assembly(sums, owned_sums);
+        divide_by_mass(owned_sums, curvature);
       }
 
     // phi from the profile of a (see the class documentation).
     {
-      NodalVector distance(nodal_owned, communicator);
-      for (const auto i : nodal_owned)
-        {
-          const double a =
-            std::clamp(static_cast<double>(diffused[i]), 1e-300, 1 - 1e-16);
-          distance[i] = a > 0.5 ? -smoothing_length * std::log(2 * (1 - a))
-                                : smoothing_length * std::log(2 * a);
-        }
-      distance.compress(VectorOperation::insert);
-      level_set = distance;
+      NodalVector distance;
+      nodal_layout.make_owned(distance);
+      std::transform(diffused_owned.begin(),
+                     diffused_owned.end(),
+                     distance.begin(),
+                     [this](const double value) {
+                       const double a = std::clamp(value, 1e-300, 1 - 1e-16);
+                       return a > 0.5 ? -smoothing_length * std::log(2 * (1 - a))
+                                      : smoothing_length * std::log(2 * a);
+                     });
+      nodal_layout.copy_with_ghosts(distance, level_set);
     }
   }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <riprap/core/vector_layout.h>
 #include <riprap/fluid/fluid_coefficients.h>
 #include <riprap/fluid/fluid_parameters.h>
 #include <riprap/mesh/mesh_parameters.h>
@@ -211,6 +212,8 @@ namespace riprap {
     double                                  preconditioner_mass_coefficient       = 0;
     dealii::TrilinosWrappers::PreconditionJacobi mass_preconditioner;
 
+    /// The maps and ghost import shared by the vectors of each numbering.
+    VectorLayout velocity_layout, pressure_layout;
     // Time levels (owned) and their ghosted copies for assembly and output.
     Vector velocity_new, velocity_old, velocity_older, velocity_rate;
     Vector pressure_old, increment_old, increment_older;

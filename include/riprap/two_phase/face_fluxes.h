@@ -47,6 +47,9 @@ namespace riprap {
     const double                              tolerance;
     dealii::TrilinosWrappers::SparseMatrix    laplacian;
     dealii::TrilinosWrappers::PreconditionAMG preconditioner;
-    MPI_Comm                                  communicator = MPI_COMM_NULL;
+    /// The correction's right-hand side and potential, made with the matrix so that
+    /// each solve reuses their map.
+    dealii::TrilinosWrappers::MPI::Vector divergence_rhs, potential;
+    MPI_Comm                              communicator = MPI_COMM_NULL;
   };
 } // namespace riprap

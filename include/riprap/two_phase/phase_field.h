@@ -1,5 +1,6 @@
 #pragma once
 
+#include <riprap/core/vector_layout.h>
 #include <riprap/mesh/mesh_parameters.h>
 #include <riprap/two_phase/cell_faces.h>
 #include <riprap/two_phase/face_fluxes.h>
@@ -207,10 +208,11 @@ namespace riprap {
     double                                 finest_cell = 0; ///< smallest vertex distance
     std::unique_ptr<dealii::Function<dim>> inflow_fraction;
 
-    CellVector  alpha, previous_alpha, substep_start;
-    NodalVector smoothed, diffused, curvature, level_set; // ghosted
-    NodalVector previous_smoothed;                        // before the step, ghosted
-    NodalVector lumped_mass;                              // owned
+    CellVector   alpha, previous_alpha, substep_start;
+    VectorLayout nodal_layout; ///< shared by the nodal vectors
+    NodalVector  smoothed, diffused, curvature, level_set; // ghosted
+    NodalVector  previous_smoothed;                        // before the step, ghosted
+    NodalVector  lumped_mass;                              // owned
     dealii::TrilinosWrappers::SparseMatrix    smoothing_matrix; // M + eps^2 K
     dealii::TrilinosWrappers::PreconditionAMG smoothing_preconditioner;
     double                                    smoothing_length = 0; // eps
