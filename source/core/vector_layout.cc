@@ -26,7 +26,7 @@ namespace riprap {
     ghosted_template.reinit(owned, relevant, communicator);
     ghost_import = std::make_unique<Epetra_Import>(
       ghosted_template.trilinos_vector().Map(), owned_template.trilinos_vector().Map());
-    assembly_partitioner =
+    relevant_partitioner =
       std::make_shared<Utilities::MPI::Partitioner>(owned, relevant, communicator);
   }
 
@@ -72,12 +72,21 @@ namespace riprap {
         }
   }
 
-  void VectorLayout::make_assembly(AssemblyVector &vector) const
+  void VectorLayout::make_relevant(RelevantVector &vector) const
   {
-    vector.reinit(assembly_partitioner);
+    vector.reinit(relevant_partitioner);
   }
 
-  void VectorLayout::finish_assembly(AssemblyVector &assembled, Vector &owned) const
+  void VectorLayout::copy_with_ghosts(const Vector &owned, RelevantVector &relevant) const
+  {
+    if (relevant.get_partitioner().get() != relevant_partitioner.get())
+      make_relevant(relevant);
+    AssertDimension(owned.locally_owned_size(), relevant.locally_owned_size());
+    std::copy(owned.begin(), owned.end(), relevant.begin());
+    relevant.update_ghost_values();
+  }
+
+  void VectorLayout::finish_assembly(RelevantVector &assembled, Vector &owned) const
   {
     assembled.compress(VectorOperation::add);
     if (!same_map(owned, owned_template))

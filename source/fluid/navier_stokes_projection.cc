@@ -466,6 +466,7 @@ namespace riprap {
   void NavierStokesProjection<dim>::update_ghosts()
   {
     velocity_layout.copy_with_ghosts(velocity_old, velocity_old_ghosted);
+    velocity_layout.copy_with_ghosts(velocity_old, velocity_values);
     velocity_layout.copy_with_ghosts(velocity_older, velocity_older_ghosted);
     velocity_layout.copy_with_ghosts(velocity_rate, velocity_rate_ghosted);
     pressure_layout.copy_with_ghosts(pressure_old, pressure_old_ghosted);
@@ -771,10 +772,10 @@ namespace riprap {
     };
 
     // The sums over the cells, with their off-process entries (VectorLayout).
-    VectorLayout::AssemblyVector rhs_sum, diagonal_sum;
-    velocity_layout.make_assembly(rhs_sum);
+    VectorLayout::RelevantVector rhs_sum, diagonal_sum;
+    velocity_layout.make_relevant(rhs_sum);
     if (without_matrix)
-      velocity_layout.make_assembly(diagonal_sum);
+      velocity_layout.make_relevant(diagonal_sum);
     for (const auto &cell : velocity_dofs.active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -1305,9 +1306,9 @@ namespace riprap {
 
     double energy = 0, divergence_squared = 0, total_divergence = 0, cfl_rate = 0,
            largest_speed = 0;
-    VectorLayout::AssemblyVector divergence_sum, rotational_sum;
-    pressure_layout.make_assembly(divergence_sum);
-    pressure_layout.make_assembly(rotational_sum);
+    VectorLayout::RelevantVector divergence_sum, rotational_sum;
+    pressure_layout.make_relevant(divergence_sum);
+    pressure_layout.make_relevant(rotational_sum);
     if (variable_density)
       density_laplace = 0;
     for (const auto &cell : velocity_dofs.active_cell_iterators())
@@ -1708,10 +1709,9 @@ namespace riprap {
   }
 
   template <int dim>
-  const typename NavierStokesProjection<dim>::Vector &
-  NavierStokesProjection<dim>::velocity() const
+  const VectorLayout::RelevantVector &NavierStokesProjection<dim>::velocity() const
   {
-    return velocity_old_ghosted;
+    return velocity_values;
   }
 
   template class NavierStokesProjection<2>;

@@ -93,11 +93,12 @@ namespace riprap {
   }
 
   template <int dim>
-  unsigned int FaceFluxes<dim>::compute(const CellFaces<dim>  &faces,
-                                        const Mapping<dim>    &mapping,
-                                        const DoFHandler<dim> &velocity_dofs,
-                                        const TrilinosWrappers::MPI::Vector &velocity,
-                                        std::vector<double>                 &flux)
+  unsigned int FaceFluxes<dim>::compute(
+    const CellFaces<dim>                             &faces,
+    const Mapping<dim>                               &mapping,
+    const DoFHandler<dim>                            &velocity_dofs,
+    const LinearAlgebra::distributed::Vector<double> &velocity,
+    std::vector<double>                              &flux)
   {
     const auto           &fe = velocity_dofs.get_fe();
     const QGauss<dim - 1> quadrature(fe.degree + 1);

@@ -56,9 +56,9 @@ namespace riprap {
     DoFTools::make_hanging_node_constraints(nodal_dofs, nodal_constraints);
     nodal_constraints.close();
     nodal_layout.reinit(nodal_owned, nodal_relevant, communicator);
-    for (NodalVector *ghosted :
+    for (VectorLayout::RelevantVector *ghosted :
          {&smoothed, &previous_smoothed, &diffused, &curvature, &level_set})
-      nodal_layout.make_ghosted(*ghosted);
+      nodal_layout.make_relevant(*ghosted);
     nodal_layout.make_owned(lumped_mass);
 
     evaluators.clear();
@@ -150,8 +150,9 @@ namespace riprap {
   }
 
   template <int dim>
-  double PhaseField<dim>::prepare_fluxes(const DoFHandler<dim> &velocity_dofs,
-                                         const NodalVector     &velocity)
+  double PhaseField<dim>::prepare_fluxes(
+    const DoFHandler<dim>                            &velocity_dofs,
+    const LinearAlgebra::distributed::Vector<double> &velocity)
   {
     TimerOutput::Scope scope(timer, "phase: fluxes");
     current_diagnostics.correction_iterations =
@@ -488,7 +489,8 @@ namespace riprap {
     std::vector<types::global_dof_index> dof_indices(n_dofs);
     dealii::Vector<double>               local(n_dofs);
     // The owned values of the layout's vectors, in the order of nodal_owned.
-    const auto divide_by_mass = [&](NodalVector &sums, NodalVector &result) {
+    const auto divide_by_mass = [&](NodalVector                  &sums,
+                                    VectorLayout::RelevantVector &result) {
       auto mass = lumped_mass.begin();
       auto sum  = sums.begin();
       for (const auto i : nodal_owned)
@@ -508,8 +510,8 @@ namespace riprap {
       const QGauss<dim> quadrature(2);
       FEValues<dim>     values(
         mapping, nodal_fe, quadrature, update_values | update_JxW_values);
-      VectorLayout::AssemblyVector sums;
-      nodal_layout.make_assembly(sums);
+      VectorLayout::RelevantVector sums;
+      nodal_layout.make_relevant(sums);
       for (const auto &cell : nodal_dofs.active_cell_iterators())
         if (cell->is_locally_owned())
           {
@@ -554,8 +556,8 @@ namespace riprap {
           std::cos(phase_parameters.contact_angle * numbers::PI / 180);
         std::vector<Tensor<1, dim>> gradient(quadrature.size()),
           face_gradient(face_quadrature.size());
-        VectorLayout::AssemblyVector sums;
-        nodal_layout.make_assembly(sums);
+        VectorLayout::RelevantVector sums;
+        nodal_layout.make_relevant(sums);
         for (const auto &cell : nodal_dofs.active_cell_iterators())
           if (cell->is_locally_owned())
             {

@@ -83,8 +83,8 @@ end
   mesh.parse_parameters(file, 2);
   fluid.parse_parameters(file, 2);
 
-  std::vector<double>                        mismatch;
-  std::vector<TrilinosWrappers::MPI::Vector> solutions;
+  std::vector<double>                                     mismatch;
+  std::vector<LinearAlgebra::distributed::Vector<double>> solutions;
   for (const double kappa : {1e4, 1e5, 1e6})
     {
       parallel::distributed::Triangulation<2> triangulation(MPI_COMM_WORLD);
@@ -112,9 +112,7 @@ end
       const double error =
         VectorTools::compute_global_error(triangulation, cellwise, VectorTools::L2_norm);
       mismatch.push_back(error / std::sqrt(0.5)); // |u_s|_L2 = sqrt(1/2)
-      solutions.emplace_back(flow.velocity_dof_handler().locally_owned_dofs(),
-                             MPI_COMM_WORLD);
-      solutions.back() = flow.velocity();
+      solutions.push_back(flow.velocity());
       harness.log("kappa " + std::to_string(kappa) + ": relative mismatch " +
                   std::to_string(mismatch.back()) + ", kinetic energy " +
                   std::to_string(flow.diagnostics().kinetic_energy));
@@ -123,7 +121,8 @@ end
   std::vector<double> differences;
   for (unsigned int i = 1; i < solutions.size(); ++i)
     {
-      TrilinosWrappers::MPI::Vector difference = solutions[i - 1];
+      auto difference = solutions[i - 1];
+      difference.zero_out_ghost_values();
       difference -= solutions[i];
       differences.push_back(difference.l2_norm() / solutions[i].l2_norm());
       harness.log("|u(kappa) - u(10 kappa)| / |u| = " +

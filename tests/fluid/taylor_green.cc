@@ -110,20 +110,13 @@ int main(int argc, char **argv)
   std::vector<double> differences;
   for (unsigned int i = 1; i < runs.size(); ++i)
     {
-      const auto &coarse     = runs[i - 1]->scene.fluid();
-      const auto &fine       = runs[i]->scene.fluid();
-      auto        difference = coarse.velocity();
-      difference.reinit(coarse.velocity(), false, true);
-      {
-        auto                          owned = fine.velocity();
-        TrilinosWrappers::MPI::Vector a(
-          coarse.velocity_dof_handler().locally_owned_dofs(), MPI_COMM_WORLD);
-        a = coarse.velocity();
-        TrilinosWrappers::MPI::Vector b(a);
-        b = fine.velocity();
-        a -= b;
-        difference = a;
-      }
+      const auto &coarse = runs[i - 1]->scene.fluid();
+      const auto &fine   = runs[i]->scene.fluid();
+      // The same mesh and numbering: the owned values subtract, then the ghosts.
+      auto difference = coarse.velocity();
+      difference.zero_out_ghost_values();
+      difference -= fine.velocity();
+      difference.update_ghost_values();
       Vector<double> cellwise(
         coarse.velocity_dof_handler().get_triangulation().n_active_cells());
       VectorTools::integrate_difference(coarse.velocity_dof_handler(),

@@ -26,7 +26,7 @@ namespace riprap {
   {
   public:
     using Vector         = dealii::TrilinosWrappers::MPI::Vector;
-    using AssemblyVector = dealii::LinearAlgebra::distributed::Vector<double>;
+    using RelevantVector = dealii::LinearAlgebra::distributed::Vector<double>;
 
     VectorLayout();
     ~VectorLayout();
@@ -50,11 +50,15 @@ namespace riprap {
     void distribute(const dealii::AffineConstraints<double> &constraints,
                     Vector                                  &owned) const;
 
-    /// @p vector to assemble into: the owned and relevant DoFs, zero.
-    void make_assembly(AssemblyVector &vector) const;
+    /// @p vector of the owned and relevant DoFs, zero: to assemble into, or to read
+    /// from where deal.II's vector finds its owned entries faster (Epetra finds those
+    /// of a ghosted map by a hash, but for its first contiguous run of indices).
+    void make_relevant(RelevantVector &vector) const;
+    /// @p relevant (made so if it is not) holds the values of @p owned and their ghosts.
+    void copy_with_ghosts(const Vector &owned, RelevantVector &relevant) const;
     /// Sums the off-process entries of @p assembled into their owners and puts the
     /// owned values into @p owned (made owned if it is not).
-    void finish_assembly(AssemblyVector &assembled, Vector &owned) const;
+    void finish_assembly(RelevantVector &assembled, Vector &owned) const;
 
   private:
     Vector                         owned_template;
@@ -62,6 +66,6 @@ namespace riprap {
     dealii::IndexSet               owned_dofs;
     mutable Vector                 masters; ///< for distribute()
     std::unique_ptr<Epetra_Import> ghost_import;
-    std::shared_ptr<const dealii::Utilities::MPI::Partitioner> assembly_partitioner;
+    std::shared_ptr<const dealii::Utilities::MPI::Partitioner> relevant_partitioner;
   };
 } // namespace riprap

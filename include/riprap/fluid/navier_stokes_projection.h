@@ -133,7 +133,8 @@ namespace riprap {
 
     dealii::types::global_dof_index n_dofs() const;
     const dealii::DoFHandler<dim>  &velocity_dof_handler() const;
-    const Vector                   &velocity() const;
+    /// u^n with its ghosts.
+    const VectorLayout::RelevantVector &velocity() const;
 
   private:
     void make_velocity_constraints(double time);
@@ -214,6 +215,8 @@ namespace riprap {
 
     /// The maps and ghost import shared by the vectors of each numbering.
     VectorLayout velocity_layout, pressure_layout;
+    /// velocity_old with its ghosts in a deal.II vector, for velocity().
+    VectorLayout::RelevantVector velocity_values;
     // Time levels (owned) and their ghosted copies for assembly and output.
     Vector velocity_new, velocity_old, velocity_older, velocity_rate;
     Vector pressure_old, increment_old, increment_older;

@@ -4,6 +4,7 @@
 #include <riprap/two_phase/cell_faces.h>
 
 #include <deal.II/fe/mapping.h>
+#include <deal.II/lac/la_parallel_vector.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
@@ -36,11 +37,12 @@ namespace riprap {
      * the velocity @p velocity (ghosted) on @p velocity_dofs; returns the CG
      * iterations of the correction.
      */
-    unsigned int compute(const CellFaces<dim>                        &faces,
-                         const dealii::Mapping<dim>                  &mapping,
-                         const dealii::DoFHandler<dim>               &velocity_dofs,
-                         const dealii::TrilinosWrappers::MPI::Vector &velocity,
-                         std::vector<double>                         &flux);
+    unsigned int compute(
+      const CellFaces<dim>                                     &faces,
+      const dealii::Mapping<dim>                               &mapping,
+      const dealii::DoFHandler<dim>                            &velocity_dofs,
+      const dealii::LinearAlgebra::distributed::Vector<double> &velocity,
+      std::vector<double>                                      &flux);
 
   private:
     const MeshParameters                      mesh;

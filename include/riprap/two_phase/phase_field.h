@@ -79,8 +79,9 @@ namespace riprap {
      * Face fluxes of the velocity that will carry alpha over the next step; returns
      * the rate r such that the phase Courant number is dt * r.
      */
-    double prepare_fluxes(const dealii::DoFHandler<dim> &velocity_dofs,
-                          const NodalVector             &velocity);
+    double prepare_fluxes(
+      const dealii::DoFHandler<dim>                            &velocity_dofs,
+      const dealii::LinearAlgebra::distributed::Vector<double> &velocity);
 
     /// Largest step the transport allows with the fluxes of prepare_fluxes(), and the
     /// capillary limit where there is surface tension.
@@ -210,10 +211,11 @@ namespace riprap {
 
     CellVector   alpha, previous_alpha, substep_start;
     VectorLayout nodal_layout; ///< shared by the nodal vectors
-    NodalVector  smoothed, diffused, curvature, level_set; // ghosted
-    NodalVector  previous_smoothed;                        // before the step, ghosted
-    NodalVector  lumped_mass;                              // owned
-    dealii::TrilinosWrappers::SparseMatrix    smoothing_matrix; // M + eps^2 K
+    // With their ghosts:
+    VectorLayout::RelevantVector              smoothed, diffused, curvature, level_set;
+    VectorLayout::RelevantVector              previous_smoothed; // before the step
+    NodalVector                               lumped_mass;       // owned
+    dealii::TrilinosWrappers::SparseMatrix    smoothing_matrix;  // M + eps^2 K
     dealii::TrilinosWrappers::PreconditionAMG smoothing_preconditioner;
     double                                    smoothing_length = 0; // eps
 
