@@ -44,11 +44,8 @@ namespace riprap {
   {
     if (!same_map(ghosted, ghosted_template))
       make_ghosted(ghosted);
-    if (!same_map(owned, owned_template))
-      {
-        ghosted = owned;
-        return;
-      }
+    // An owned vector of this numbering made elsewhere imports as well, after Epetra
+    // has compared its map with the import's.
     const int error =
       ghosted.trilinos_vector().Import(owned.trilinos_vector(), *ghost_import, Insert);
     AssertThrow(error == 0, ExcTrilinosError(error));

@@ -465,13 +465,14 @@ namespace riprap {
   template <int dim>
   void NavierStokesProjection<dim>::update_ghosts()
   {
-    velocity_layout.copy_with_ghosts(velocity_old, velocity_old_ghosted);
+    // What is read every step; the rest of the time levels get their ghosts only for
+    // a transfer (ghosted_time_levels()).
     velocity_layout.copy_with_ghosts(velocity_old, velocity_values);
-    velocity_layout.copy_with_ghosts(velocity_older, velocity_older_ghosted);
     velocity_layout.copy_with_ghosts(velocity_rate, velocity_rate_ghosted);
     pressure_layout.copy_with_ghosts(pressure_old, pressure_old_ghosted);
-    pressure_layout.copy_with_ghosts(increment_old, increment_old_ghosted);
-    pressure_layout.copy_with_ghosts(increment_older, increment_older_ghosted);
+    // The assembly with a matrix reads u^(n-1) for the entropy viscosity.
+    if (!uses_momentum_operator())
+      velocity_layout.copy_with_ghosts(velocity_older, velocity_older_ghosted);
   }
 
   template <int dim>
@@ -763,10 +764,10 @@ namespace riprap {
                                                      advecting_divergence);
       fe_values[velocities].get_function_values(velocity_history_ghosted, history);
       if (needs_old_gradient)
-        fe_values[velocities].get_function_gradients(velocity_old_ghosted, now_gradient);
+        fe_values[velocities].get_function_gradients(velocity_values, now_gradient);
       if (entropy_viscosity_limit > 0)
         {
-          fe_values[velocities].get_function_values(velocity_old_ghosted, now);
+          fe_values[velocities].get_function_values(velocity_values, now);
           fe_values[velocities].get_function_values(velocity_older_ghosted, before);
         }
     };
@@ -1233,7 +1234,7 @@ namespace riprap {
       {
         Vector constrained_values;
         velocity_layout.make_owned(constrained_values);
-        velocity_constraints.distribute(constrained_values);
+        velocity_layout.distribute(velocity_constraints, constrained_values);
         OperatorVector constrained;
         to_operator(constrained_values, constrained);
         momentum_operator->subtract_constrained_values(rhs, constrained);
@@ -1410,7 +1411,7 @@ namespace riprap {
       velocity_dofs,
       QGauss<dim - 1>(velocity_fe.degree + 1),
       std::map<types::boundary_id, const Function<dim> *>(),
-      velocity_old_ghosted,
+      velocity_values,
       indicator,
       ComponentMask(),
       nullptr,
@@ -1429,8 +1430,12 @@ namespace riprap {
   template <int dim>
   std::pair<std::vector<const typename NavierStokesProjection<dim>::Vector *>,
             std::vector<const typename NavierStokesProjection<dim>::Vector *>>
-  NavierStokesProjection<dim>::ghosted_time_levels() const
+  NavierStokesProjection<dim>::ghosted_time_levels()
   {
+    velocity_layout.copy_with_ghosts(velocity_old, velocity_old_ghosted);
+    velocity_layout.copy_with_ghosts(velocity_older, velocity_older_ghosted);
+    pressure_layout.copy_with_ghosts(increment_old, increment_old_ghosted);
+    pressure_layout.copy_with_ghosts(increment_older, increment_older_ghosted);
     return {{&velocity_old_ghosted, &velocity_older_ghosted},
             {&pressure_old_ghosted, &increment_old_ghosted, &increment_older_ghosted}};
   }
@@ -1533,11 +1538,11 @@ namespace riprap {
     static const VorticityPostprocessor<dim> vorticity;
     data_out.add_data_vector(
       velocity_dofs,
-      velocity_old_ghosted,
+      velocity_values,
       std::vector<std::string>(dim, "velocity"),
       std::vector<DataComponentInterpretation::DataComponentInterpretation>(
         dim, DataComponentInterpretation::component_is_part_of_vector));
-    data_out.add_data_vector(velocity_dofs, velocity_old_ghosted, vorticity);
+    data_out.add_data_vector(velocity_dofs, velocity_values, vorticity);
     data_out.add_data_vector(pressure_dofs, pressure_old_ghosted, "pressure");
   }
 
@@ -1606,8 +1611,8 @@ namespace riprap {
           fe_values.reinit(cell);
           pressure_values.reinit(typename DoFHandler<dim>::active_cell_iterator(
             &triangulation, cell->level(), cell->index(), &pressure_dofs));
-          fe_values[velocities].get_function_values(velocity_old_ghosted, u);
-          fe_values[velocities].get_function_gradients(velocity_old_ghosted, grad_u);
+          fe_values[velocities].get_function_values(velocity_values, u);
+          fe_values[velocities].get_function_gradients(velocity_values, grad_u);
           fe_values[velocities].get_function_values(velocity_rate_ghosted, rate);
           pressure_values.get_function_values(pressure_old_ghosted, p);
           coefficients->evaluate(
@@ -1660,7 +1665,7 @@ namespace riprap {
     dealii::Vector<double> cellwise(triangulation.n_active_cells());
     VectorTools::integrate_difference(mapping,
                                       velocity_dofs,
-                                      velocity_old_ghosted,
+                                      velocity_values,
                                       velocity,
                                       cellwise,
                                       quadrature,

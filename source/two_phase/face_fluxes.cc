@@ -108,9 +108,10 @@ namespace riprap {
     std::vector<Tensor<1, dim>>      u(quadrature.size());
     const auto                      &triangulation = velocity_dofs.get_triangulation();
 
-    const auto &partition = *faces.partitioner;
     flux.assign(faces.faces.size(), 0.0);
-    std::vector<double> divergence(faces.n_owned, 0.0);
+    // The net outflow of each owned cell, in the partitioner's order of the owned cells.
+    divergence_rhs     = 0;
+    double *divergence = divergence_rhs.begin();
     for (unsigned int k = 0; k < faces.faces.size(); ++k)
       {
         const auto &face = faces.faces[k];
@@ -130,8 +131,6 @@ namespace riprap {
           divergence[face.second] -= sum;
       }
 
-    // Both vectors hold the owned cells in the partitioner's order.
-    std::copy(divergence.begin(), divergence.end(), divergence_rhs.begin());
     const double norm = divergence_rhs.l2_norm();
     if (norm == 0)
       return 0;
@@ -141,7 +140,7 @@ namespace riprap {
     cg.solve(laplacian, potential, divergence_rhs, preconditioner);
 
     LinearAlgebra::distributed::Vector<double> psi(faces.partitioner);
-    std::copy(potential.begin(), potential.end(), psi.begin());
+    std::copy(potential.begin(), potential.end(), psi.begin()); // the same order
     psi.update_ghost_values();
     for (unsigned int k = 0; k < faces.faces.size(); ++k)
       {

@@ -156,9 +156,10 @@ namespace riprap {
     void assemble_divergence(double increment_coefficient);
     void update_ghosts();
     void create_transfers();
-    /// The time levels the scheme needs, velocity and pressure side.
+    /// The time levels the scheme needs, velocity and pressure side, their ghosts
+    /// brought up to date for a transfer.
     std::pair<std::vector<const Vector *>, std::vector<const Vector *>>
-         ghosted_time_levels() const;
+         ghosted_time_levels();
     void receive_time_levels(bool from_checkpoint);
 
     const dealii::parallel::distributed::Triangulation<dim> &triangulation;
@@ -215,9 +216,10 @@ namespace riprap {
 
     /// The maps and ghost import shared by the vectors of each numbering.
     VectorLayout velocity_layout, pressure_layout;
-    /// velocity_old with its ghosts in a deal.II vector, for velocity().
+    /// u^n with its ghosts in a deal.II vector, for all that reads it at points.
     VectorLayout::RelevantVector velocity_values;
-    // Time levels (owned) and their ghosted copies for assembly and output.
+    // Time levels (owned) and their ghosted copies for assembly, output and the
+    // transfers.
     Vector velocity_new, velocity_old, velocity_older, velocity_rate;
     Vector pressure_old, increment_old, increment_older;
     Vector velocity_old_ghosted, velocity_older_ghosted, velocity_rate_ghosted;
