@@ -1,7 +1,9 @@
 #include <riprap/two_phase/face_fluxes.h>
 
+#include <deal.II/base/qprojector.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q.h>
 #include <deal.II/lac/la_parallel_vector.h>
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
@@ -16,6 +18,26 @@ namespace riprap {
     bool is_open(const MeshParameters &mesh, const types::boundary_id id)
     {
       return mesh.boundaries.at(id).type == BoundaryType::open;
+    }
+
+    /// Whether the cell's vertices span a parallelepiped (to round-off): a degree-1
+    /// mapping is affine there. Vertices are numbered lexicographically.
+    template <int dim>
+    bool is_parallelepiped(const typename Triangulation<dim>::cell_iterator &cell)
+    {
+      const Point<dim> origin    = cell->vertex(0);
+      const double     tolerance = 1e-12 * cell->diameter();
+      for (const unsigned int v : cell->vertex_indices())
+        {
+          // v = sum over its set bits d of (vertex(2^d) - origin), from the origin.
+          Tensor<1, dim> expected;
+          for (unsigned int d = 0; d < dim; ++d)
+            if (v & (1u << d))
+              expected += cell->vertex(1u << d) - origin;
+          if ((cell->vertex(v) - origin - expected).norm() > tolerance)
+            return false;
+        }
+      return true;
     }
   } // namespace
 
@@ -90,6 +112,62 @@ namespace riprap {
     preconditioner.initialize(laplacian, amg);
     divergence_rhs.reinit(partition.locally_owned_range(), communicator);
     potential.reinit(divergence_rhs);
+    indexed_layout = nullptr;
+  }
+
+  template <int dim>
+  void FaceFluxes<dim>::index_affine_faces(
+    const CellFaces<dim>                             &faces,
+    const Mapping<dim>                               &mapping,
+    const DoFHandler<dim>                            &velocity_dofs,
+    const LinearAlgebra::distributed::Vector<double> &velocity)
+  {
+    const auto &fe = velocity_dofs.get_fe();
+    affine_start.assign(faces.faces.size(), by_quadrature);
+    affine_indices.clear();
+    indexed_layout                 = velocity.get_partitioner().get();
+    const auto *polynomial_mapping = dynamic_cast<const MappingQ<dim> *>(&mapping);
+    if (polynomial_mapping == nullptr || polynomial_mapping->get_degree() != 1 ||
+        !fe.is_primitive() || fe.n_base_elements() != 1 ||
+        fe.element_multiplicity(0) != dim)
+      return;
+
+    const auto           &base = fe.base_element(0);
+    const QGauss<dim - 1> quadrature(fe.degree + 1);
+    face_dofs.assign(GeometryInfo<dim>::faces_per_cell, {});
+    for (const unsigned int f : GeometryInfo<dim>::face_indices())
+      {
+        const Quadrature<dim> on_face = QProjector<dim>::project_to_face(
+          ReferenceCells::get_hypercube<dim>(), quadrature, f);
+        std::vector<double> integral(base.n_dofs_per_cell(), 0.0);
+        for (unsigned int b = 0; b < base.n_dofs_per_cell(); ++b)
+          for (unsigned int q = 0; q < on_face.size(); ++q)
+            integral[b] += on_face.weight(q) * base.shape_value(b, on_face.point(q));
+        for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+          {
+            const auto [component, b] = fe.system_to_component_index(i);
+            if (std::abs(integral[b]) > 1e-14)
+              face_dofs[f].push_back({i, component, integral[b]});
+          }
+      }
+
+    const auto &triangulation = velocity_dofs.get_triangulation();
+    const auto &layout        = *velocity.get_partitioner();
+    std::vector<types::global_dof_index> dof_indices(fe.n_dofs_per_cell());
+    for (unsigned int k = 0; k < faces.faces.size(); ++k)
+      {
+        const auto &face = faces.faces[k];
+        if ((face.second == CellFaces<dim>::no_cell &&
+             mesh.is_impermeable(face.boundary)) ||
+            !is_parallelepiped<dim>(face.cell))
+          continue;
+        const typename DoFHandler<dim>::active_cell_iterator cell(
+          &triangulation, face.cell->level(), face.cell->index(), &velocity_dofs);
+        cell->get_dof_indices(dof_indices);
+        affine_start[k] = affine_indices.size();
+        for (const FaceDof &dof : face_dofs[face.face_no])
+          affine_indices.push_back(layout.global_to_local(dof_indices[dof.cell_dof]));
+      }
   }
 
   template <int dim>
@@ -108,6 +186,9 @@ namespace riprap {
     std::vector<Tensor<1, dim>>      u(quadrature.size());
     const auto                      &triangulation = velocity_dofs.get_triangulation();
 
+    if (indexed_layout != velocity.get_partitioner().get())
+      index_affine_faces(faces, mapping, velocity_dofs, velocity);
+
     flux.assign(faces.faces.size(), 0.0);
     // The net outflow of each owned cell, in the partitioner's order of the owned cells.
     divergence_rhs     = 0;
@@ -117,13 +198,23 @@ namespace riprap {
         const auto &face = faces.faces[k];
         if (face.second == CellFaces<dim>::no_cell && mesh.is_impermeable(face.boundary))
           continue;
-        const typename DoFHandler<dim>::active_cell_iterator cell(
-          &triangulation, face.cell->level(), face.cell->index(), &velocity_dofs);
-        face_values.reinit(cell, face.face_no);
-        face_values[velocities].get_function_values(velocity, u);
         double sum = 0;
-        for (const unsigned int q : face_values.quadrature_point_indices())
-          sum += u[q] * face_values.normal_vector(q) * face_values.JxW(q);
+        if (affine_start[k] != by_quadrature)
+          {
+            const unsigned int *index = &affine_indices[affine_start[k]];
+            for (const FaceDof &dof : face_dofs[face.face_no])
+              sum +=
+                dof.weight * face.area[dof.component] * velocity.local_element(*index++);
+          }
+        else
+          {
+            const typename DoFHandler<dim>::active_cell_iterator cell(
+              &triangulation, face.cell->level(), face.cell->index(), &velocity_dofs);
+            face_values.reinit(cell, face.face_no);
+            face_values[velocities].get_function_values(velocity, u);
+            for (const unsigned int q : face_values.quadrature_point_indices())
+              sum += u[q] * face_values.normal_vector(q) * face_values.JxW(q);
+          }
         flux[k] = sum;
         if (faces.is_owned(face.first))
           divergence[face.first] += sum;
@@ -152,6 +243,15 @@ namespace riprap {
           flux[k] -= face.coefficient * psi.local_element(face.first);
       }
     return control.last_step();
+  }
+
+  template <int dim>
+  unsigned int FaceFluxes<dim>::n_affine_faces() const
+  {
+    return std::count_if(
+      affine_start.begin(), affine_start.end(), [](const unsigned int start) {
+        return start != by_quadrature;
+      });
   }
 
   template class FaceFluxes<2>;

@@ -22,6 +22,12 @@ namespace riprap {
    * a constant-coefficient Laplacian whose matrix and AMG depend on the mesh only.
    * Walls and slip walls carry no flux; open boundaries hold psi = 0; inlets keep
    * their flux.
+   *
+   * Where the mapping is affine (degree 1 on a parallelepiped cell) the flux of a face
+   * is its area vector dotted with sum_i w_i u_i over the velocity's nodes on it, w_i
+   * the integral of the scalar shape function i over the reference face: a tenth of
+   * the cost of evaluating the velocity at face quadrature points. Elsewhere the
+   * velocity is integrated by quadrature.
    */
   template <int dim>
   class FaceFluxes
@@ -44,7 +50,28 @@ namespace riprap {
       const dealii::LinearAlgebra::distributed::Vector<double> &velocity,
       std::vector<double>                                      &flux);
 
+    /// Faces whose flux the last compute() took from the reference-face integrals (walls
+    /// carry none).
+    unsigned int n_affine_faces() const;
+
   private:
+    /// One velocity DoF of a cell that has a share in the flux through its face.
+    struct FaceDof
+    {
+      unsigned int cell_dof;  ///< the DoF's index within the cell
+      unsigned int component; ///< the velocity component it carries
+      double       weight;    ///< its shape function's integral over the reference face
+    };
+    static constexpr unsigned int by_quadrature = static_cast<unsigned int>(-1);
+
+    /// Find the faces of affinely mapped cells and the local indices (in @p velocity's
+    /// layout) of the DoFs that carry their fluxes.
+    void index_affine_faces(
+      const CellFaces<dim>                                     &faces,
+      const dealii::Mapping<dim>                               &mapping,
+      const dealii::DoFHandler<dim>                            &velocity_dofs,
+      const dealii::LinearAlgebra::distributed::Vector<double> &velocity);
+
     const MeshParameters                      mesh;
     const double                              tolerance;
     dealii::TrilinosWrappers::SparseMatrix    laplacian;
@@ -53,5 +80,14 @@ namespace riprap {
     /// each solve reuses their map.
     dealii::TrilinosWrappers::MPI::Vector divergence_rhs, potential;
     MPI_Comm                              communicator = MPI_COMM_NULL;
+    /// Per reference face number, the DoFs with a share in its flux.
+    std::vector<std::vector<FaceDof>> face_dofs;
+    /// Per face, where its local velocity indices start in affine_indices, or
+    /// by_quadrature.
+    std::vector<unsigned int> affine_start;
+    std::vector<unsigned int> affine_indices;
+    /// The velocity layout that affine_indices refer to; null until indexed for the
+    /// current faces.
+    const dealii::Utilities::MPI::Partitioner *indexed_layout = nullptr;
   };
 } // namespace riprap
