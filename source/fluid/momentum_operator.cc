@@ -27,6 +27,8 @@ namespace riprap {
   {
     // The degree chosen at run time: the library's precompiled kernels do the work.
     FEEvaluation<dim, -1, 0, dim, double> phi;
+    // Scratch of add_cell_diagonal(), kept from cell to cell.
+    std::vector<double> weight, buffer, scalar, component;
   };
 
   template <int dim>
@@ -51,7 +53,26 @@ namespace riprap {
       additional.mapping_update_flags_boundary_faces =
         update_values | update_gradients | update_JxW_values | update_normal_vectors;
     data.reinit(mapping, dofs, constraints, QGauss<1>(n_q_points_1d), additional);
-    point_evaluator = std::make_unique<PointEvaluator>(PointEvaluator{{data}});
+    point_evaluator =
+      std::make_unique<PointEvaluator>(PointEvaluator{{data}, {}, {}, {}, {}});
+
+    const auto &shape_info = data.get_shape_info();
+    element_dof.assign(shape_info.lexicographic_numbering.begin(),
+                       shape_info.lexicographic_numbering.end());
+    const auto &univariate       = shape_info.data.front();
+    n_points_1d                  = n_q_points_1d;
+    const unsigned int n_entries = univariate.shape_values.size();
+    squares_1d.resize(n_entries);
+    products_1d.resize(n_entries);
+    derivative_squares_1d.resize(n_entries);
+    for (unsigned int i = 0; i < n_entries; ++i)
+      {
+        const double value       = univariate.shape_values[i][0];
+        const double derivative  = univariate.shape_gradients[i][0];
+        squares_1d[i]            = value * value;
+        products_1d[i]           = value * derivative;
+        derivative_squares_1d[i] = derivative * derivative;
+      }
 
     n_cell_points              = Utilities::pow(n_q_points_1d, dim);
     n_face_points              = Utilities::pow(n_q_points_1d, dim - 1);
@@ -272,6 +293,176 @@ namespace riprap {
               for (unsigned int d = 0; d < dim; ++d)
                 gradients[q][c][d] = gradient[c][d][lane];
           }
+      }
+  }
+
+  template <int dim>
+  void MomentumOperator<dim>::integrate(const cell_iterator  &cell,
+                                        const Tensor<1, dim> *values,
+                                        const Tensor<2, dim> *gradients,
+                                        double               *local) const
+  {
+    const unsigned int slot = cell_slot[cell->active_cell_index()];
+    Assert(slot != numbers::invalid_unsigned_int, ExcInternalError());
+    auto &phi = point_evaluator->phi;
+    phi.reinit(slot / lanes);
+    const unsigned int lane = slot % lanes;
+    for (unsigned int q = 0; q < n_cell_points; ++q)
+      {
+        // Every lane the same: only this cell's lane is read back.
+        Tensor<1, dim, Number> value;
+        Tensor<2, dim, Number> gradient;
+        for (unsigned int c = 0; c < dim; ++c)
+          {
+            value[c] = values[q][c];
+            for (unsigned int d = 0; d < dim; ++d)
+              gradient[c][d] = gradients[q][c][d];
+          }
+        phi.submit_value(value, q);
+        phi.submit_gradient(gradient, q);
+      }
+    phi.integrate(EvaluationFlags::values | EvaluationFlags::gradients);
+    for (unsigned int i = 0; i < element_dof.size(); ++i)
+      local[element_dof[i]] = phi.begin_dof_values()[i][lane];
+  }
+
+  template <int dim>
+  void MomentumOperator<dim>::add_cell_diagonal(const cell_iterator &cell,
+                                                double              *local) const
+  {
+    if (n_points_1d == 3 && squares_1d.size() == 9)
+      add_cell_diagonal_with_sizes<3, 3>(cell, local);
+    else
+      add_cell_diagonal_with_sizes<0, 0>(cell, local);
+  }
+
+  template <int dim>
+  template <int n_shapes_fixed, int n_points_fixed>
+  void MomentumOperator<dim>::add_cell_diagonal_with_sizes(const cell_iterator &cell,
+                                                           double *local) const
+  {
+    // Sizes known to the compiler where given (the default degree), else at run time.
+    const unsigned int n        = n_points_fixed > 0 ? n_points_fixed : n_points_1d;
+    const unsigned int n_1d     = n_shapes_fixed > 0
+                                    ? n_shapes_fixed
+                                    : static_cast<unsigned int>(squares_1d.size() / n);
+    const unsigned int n_scalar = Utilities::pow(n_1d, dim);
+    const unsigned int slot     = cell_slot[cell->active_cell_index()];
+    Assert(slot != numbers::invalid_unsigned_int, ExcInternalError());
+    auto &scratch = *point_evaluator;
+    auto &phi     = scratch.phi;
+    phi.reinit(slot / lanes);
+    const unsigned int lane  = slot % lanes;
+    const std::size_t  first = std::size_t(slot / lanes) * n_cell_points;
+
+    // With T = J^-T (T_ij = d xi_j / d x_i) a shape function's gradient is T grad_xi,
+    // so each term of the diagonal is a sum over the points of a weight times a
+    // product over the directions of one of phi^2, phi phi' and phi'^2 (a pattern):
+    // reference directions (j, k), j <= k, are pattern j * dim + k, one direction j
+    // (the convection) dim * dim + j, none (the reaction) the last. The grad-div term
+    // of component c takes patterns (j, k) with its own weights.
+    constexpr unsigned int n_pair_patterns = dim * dim;
+    constexpr unsigned int n_patterns      = n_pair_patterns + dim + 1;
+    constexpr unsigned int none            = n_patterns - 1;
+    auto                  &weight          = scratch.weight;
+    weight.assign((n_patterns + dim * n_pair_patterns) * n_cell_points, 0.0);
+    const auto at = [&](const unsigned int pattern, const unsigned int q) -> double & {
+      return weight[pattern * n_cell_points + q];
+    };
+    const auto directional_at = [&](const unsigned int c,
+                                    const unsigned int pattern,
+                                    const unsigned int q) -> double & {
+      return weight[(n_patterns + c * n_pair_patterns + pattern) * n_cell_points + q];
+    };
+    const double convection_share = 2 * forward - 1;
+    for (unsigned int q = 0; q < n_cell_points; ++q)
+      {
+        const Tensor<2, dim, Number> transform = phi.inverse_jacobian(q);
+        Tensor<2, dim>               t;
+        for (unsigned int i = 0; i < dim; ++i)
+          for (unsigned int j = 0; j < dim; ++j)
+            t[i][j] = transform[i][j][lane];
+        const double JxW = phi.JxW(q)[lane];
+        const double mu  = viscosity[first + q][lane] * JxW;
+        const double g   = grad_div[first + q][lane] * JxW;
+        at(none, q)      = reaction[first + q][lane] * JxW;
+        for (unsigned int j = 0; j < dim; ++j)
+          {
+            double c_j = 0;
+            for (unsigned int i = 0; i < dim; ++i)
+              c_j += convection[first + q][i][lane] * t[i][j];
+            at(n_pair_patterns + j, q) = convection_share * c_j * JxW;
+            for (unsigned int k = j; k < dim; ++k)
+              {
+                const double symmetry = j == k ? 1 : 2;
+                double       g_jk     = 0;
+                for (unsigned int i = 0; i < dim; ++i)
+                  g_jk += t[i][j] * t[i][k];
+                at(j * dim + k, q) = symmetry * mu * g_jk;
+                for (unsigned int c = 0; c < dim; ++c)
+                  directional_at(c, j * dim + k, q) = symmetry * g * t[c][j] * t[c][k];
+              }
+          }
+      }
+
+    // The one-dimensional factor of direction d in a pattern.
+    const auto factor = [&](const unsigned int pattern, const unsigned int d) {
+      if (pattern == none)
+        return squares_1d.data();
+      if (pattern >= n_pair_patterns)
+        return pattern - n_pair_patterns == d ? products_1d.data() : squares_1d.data();
+      const unsigned int j = pattern / dim, k = pattern % dim;
+      if (j == k)
+        return j == d ? derivative_squares_1d.data() : squares_1d.data();
+      return j == d || k == d ? products_1d.data() : squares_1d.data();
+    };
+    // result += sum_q w_q prod_d A_d(i_d, q_d), one direction at a time: the index of
+    // the points along the lowest remaining direction becomes the shape functions'.
+    auto &buffer = scratch.buffer;
+    buffer.resize(2 * std::max(n_cell_points, n_scalar));
+    double    *in = buffer.data(), *out = in + buffer.size() / 2;
+    const auto contract =
+      [&](const unsigned int pattern, const double *w, double *result) {
+        bool zero = true;
+        for (unsigned int q = 0; q < n_cell_points && zero; ++q)
+          zero = w[q] == 0;
+        if (zero) // e.g. the products of different directions on a Cartesian cell
+          return;
+        const double *from        = w;
+        unsigned int  size_before = 1, size_after = Utilities::pow(n, dim - 1);
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            const double *a = factor(pattern, d);
+            for (unsigned int after = 0; after < size_after; ++after)
+              for (unsigned int i = 0; i < n_1d; ++i)
+                for (unsigned int before = 0; before < size_before; ++before)
+                  {
+                    double sum = 0;
+                    for (unsigned int q = 0; q < n; ++q)
+                      sum += a[i * n + q] * from[(after * n + q) * size_before + before];
+                    out[(after * n_1d + i) * size_before + before] = sum;
+                  }
+            std::swap(in, out);
+            from = in;
+            size_before *= n_1d;
+            size_after /= n;
+          }
+        for (unsigned int i = 0; i < n_scalar; ++i)
+          result[i] += from[i];
+      };
+
+    auto &scalar = scratch.scalar;
+    scalar.assign(n_scalar, 0.0);
+    for (unsigned int p = 0; p < n_patterns; ++p)
+      contract(p, &at(p, 0), scalar.data());
+    auto &component = scratch.component;
+    for (unsigned int c = 0; c < dim; ++c)
+      {
+        component = scalar;
+        for (unsigned int p = 0; p < n_pair_patterns; ++p)
+          contract(p, &directional_at(c, p, 0), component.data());
+        for (unsigned int i = 0; i < n_scalar; ++i)
+          local[element_dof[c * n_scalar + i]] += component[i];
       }
   }
 

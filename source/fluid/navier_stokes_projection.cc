@@ -613,11 +613,15 @@ namespace riprap {
     // The shape functions come from the scalar element, the same for each component.
     FEValues<dim> fe_values(
       mapping, velocity_fe, quadrature, update_values | update_gradients);
-    FEValues<dim>     base_values(mapping,
-                              velocity_fe.base_element(0),
-                              quadrature,
-                              update_values | update_gradients | update_JxW_values |
-                                update_quadrature_points);
+    // Without a matrix the operator integrates (MomentumOperator::integrate() and
+    // add_cell_diagonal()): the scalar shape functions are needed with a matrix only.
+    const bool    without_matrix = uses_momentum_operator();
+    FEValues<dim> base_values(
+      mapping,
+      velocity_fe.base_element(0),
+      quadrature,
+      (without_matrix ? update_default : update_values | update_gradients) |
+        update_JxW_values | update_quadrature_points);
     FEValues<dim>     pressure_values(mapping, *pressure_fe, quadrature, update_values);
     FEFaceValues<dim> face_values(mapping,
                                   velocity_fe,
@@ -685,17 +689,18 @@ namespace riprap {
       matrix.reinit(grad_div ? n_base : 0, grad_div ? n_base : 0);
 
     // Without a matrix, the coefficients at the points go to momentum_operator, and
-    // the cell's diagonal to momentum_diagonal.
-    const bool          without_matrix = uses_momentum_operator();
+    // the cell's diagonal to momentum_diagonal: the operator's cell terms and, per
+    // scalar shape function, the face terms assembled here.
     std::vector<double> point_reaction(n_q), point_viscosity(n_q), point_grad_div(n_q);
     std::vector<Tensor<1, dim>> point_convection(n_q);
     std::vector<double>         face_penalty(face_quadrature.size()),
       face_viscosity(face_quadrature.size());
-    std::vector<double>                  base_diagonal(n_base);
-    std::array<std::vector<double>, dim> directional_diagonal;
-    for (auto &diagonal : directional_diagonal)
-      diagonal.resize(n_base);
-    dealii::Vector<double> local_diagonal(n_dofs);
+    std::vector<double>    base_diagonal(n_base);
+    dealii::Vector<double> local_diagonal(n_dofs), volume_terms(n_dofs);
+    // The right-hand side's volume terms at the points, integrated by the operator:
+    // per volume, tested with v and with grad v.
+    std::vector<Tensor<1, dim>> point_force(n_q);
+    std::vector<Tensor<2, dim>> point_stress(n_q);
 
     // Entropy viscosity (Guermond, Pasquetti & Popov 2011) from the residual of the
     // kinetic energy equation dE/dt + u.grad E, E = |u|^2/2, over the last step: large
@@ -792,11 +797,7 @@ namespace riprap {
             entropy_viscosity_limit > 0 ? entropy_viscosity(h / velocity_fe.degree) : 0;
           local_rhs = 0;
           if (without_matrix)
-            {
-              std::fill(base_diagonal.begin(), base_diagonal.end(), 0.0);
-              for (auto &diagonal : directional_diagonal)
-                std::fill(diagonal.begin(), diagonal.end(), 0.0);
-            }
+            std::fill(base_diagonal.begin(), base_diagonal.end(), 0.0);
           else
             {
               symmetric_part  = 0;
@@ -843,11 +844,12 @@ namespace riprap {
             }
           for (unsigned int q = 0; q < n_q; ++q)
             {
-              for (unsigned int b = 0; b < n_base; ++b)
-                {
-                  phi[b]      = base_values.shape_value(b, q);
-                  grad_phi[b] = base_values.shape_grad(b, q);
-                }
+              if (!without_matrix)
+                for (unsigned int b = 0; b < n_base; ++b)
+                  {
+                    phi[b]      = base_values.shape_value(b, q);
+                    grad_phi[b] = base_values.shape_grad(b, q);
+                  }
               const double rho    = values.density[q];
               const double JxW    = base_values.JxW(q);
               const double mu     = values.viscosity[q] + rho * artificial_viscosity;
@@ -893,16 +895,6 @@ namespace riprap {
                   point_viscosity[q]  = mu;
                   point_convection[q] = transport;
                   point_grad_div[q]   = gamma_density * dim;
-                  for (unsigned int b = 0; b < n_base; ++b)
-                    {
-                      base_diagonal[b] +=
-                        reaction * phi[b] * phi[b] + mu_JxW * grad_phi[b].norm_square() +
-                        (forward - backward) * phi[b] * (convection * grad_phi[b]);
-                      if (grad_div)
-                        for (unsigned int c = 0; c < dim; ++c)
-                          directional_diagonal[c][b] +=
-                            gamma * dim * grad_phi[b][c] * grad_phi[b][c];
-                    }
                 }
               else
                 {
@@ -947,29 +939,35 @@ namespace riprap {
 
               const double history_density =
                 variable_density ? values.previous_density[q] : rho;
-              const Tensor<1, dim> force =
-                (history_density * history[q] + values.body_force[q] +
-                 values.penalty[q] * values.penalty_velocity[q]) *
-                JxW;
-              // Lagged: -(mu grad u^T, grad v) and (D - g)(u^n, v) per test component.
-              Tensor<2, dim> lagged_stress;
+              const Tensor<1, dim> force = history_density * history[q] +
+                                           values.body_force[q] +
+                                           values.penalty[q] * values.penalty_velocity[q];
+              // Tested with grad v: the pressure predictor and, lagged, -(mu grad
+              // u^T, grad v) and (D - g)(u^n, v) per test component.
+              Tensor<2, dim> stress;
+              for (unsigned int c = 0; c < dim; ++c)
+                stress[c][c] = predictor[q];
               if (lagged_coupling)
                 {
                   const Tensor<2, dim> &gradient = now_gradient[q];
                   if (full_stress)
-                    lagged_stress = -values.viscosity[q] * JxW * transpose(gradient);
+                    stress -= values.viscosity[q] * transpose(gradient);
                   const double divergence = trace(gradient);
                   for (unsigned int c = 0; c < dim; ++c)
-                    lagged_stress[c][c] += gamma * (dim * gradient[c][c] - divergence);
+                    stress[c][c] += gamma_density * (dim * gradient[c][c] - divergence);
                 }
-              for (unsigned int b = 0; b < n_base; ++b)
+              if (without_matrix)
                 {
-                  const Tensor<1, dim> traction = lagged_stress * grad_phi[b];
-                  for (unsigned int c = 0; c < dim; ++c)
-                    local_rhs(dofs_of[b][c]) += force[c] * phi[b] +
-                                                predictor[q] * grad_phi[b][c] * JxW +
-                                                traction[c];
+                  point_force[q]  = force;
+                  point_stress[q] = stress;
                 }
+              else
+                for (unsigned int b = 0; b < n_base; ++b)
+                  {
+                    const Tensor<1, dim> traction = stress * grad_phi[b];
+                    for (unsigned int c = 0; c < dim; ++c)
+                      local_rhs(dofs_of[b][c]) += (force[c] * phi[b] + traction[c]) * JxW;
+                  }
             }
           if (!without_matrix)
             for (unsigned int i = 0; i < n_base; ++i)
@@ -1095,8 +1093,12 @@ namespace riprap {
                                           point_grad_div.data());
               for (unsigned int b = 0; b < n_base; ++b)
                 for (unsigned int c = 0; c < dim; ++c)
-                  local_diagonal(dofs_of[b][c]) =
-                    base_diagonal[b] + (grad_div ? directional_diagonal[c][b] : 0.0);
+                  local_diagonal(dofs_of[b][c]) = base_diagonal[b];
+              momentum_operator->add_cell_diagonal(cell, local_diagonal.data());
+              // The face terms are in local_rhs already.
+              momentum_operator->integrate(
+                cell, point_force.data(), point_stress.data(), volume_terms.data());
+              local_rhs += volume_terms;
               velocity_constraints.distribute_local_to_global(
                 local_rhs, dof_indices, rhs_sum);
               velocity_constraints.distribute_local_to_global(

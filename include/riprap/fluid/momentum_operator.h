@@ -84,6 +84,25 @@ namespace riprap {
                   dealii::Tensor<1, dim> *values,
                   dealii::Tensor<2, dim> *gradients) const;
 
+    /**
+     * The cell's share of a right-hand side, sum_q (values_q . v_i + gradients_q :
+     * grad v_i) JxW_q for each DoF i of @p cell, into @p local in the element's
+     * numbering of the cell's DoFs; values and gradients at the points of set_cell(),
+     * gradients[q][c][d] the derivative along d of component c. Sum factorisation.
+     */
+    void integrate(const cell_iterator          &cell,
+                   const dealii::Tensor<1, dim> *values,
+                   const dealii::Tensor<2, dim> *gradients,
+                   double                       *local) const;
+
+    /**
+     * The diagonal of the cell terms of the operator with the coefficients set_cell()
+     * gave @p cell, added to @p local in the element's numbering of the cell's DoFs
+     * (the face terms are not included). By sum factorisation over the squares and
+     * products of the one-dimensional shape functions and their derivatives.
+     */
+    void add_cell_diagonal(const cell_iterator &cell, double *local) const;
+
     /// Local indices of the locally owned constrained DoFs.
     const std::vector<unsigned int> &constrained_dofs() const;
 
@@ -93,6 +112,10 @@ namespace riprap {
     void apply(Vector &dst, const Vector &src, bool plain) const;
     template <int degree, int n_q_points_1d>
     void apply_with_degree(Vector &dst, const Vector &src, bool plain) const;
+    /// add_cell_diagonal() with the number of one-dimensional shape functions and
+    /// points known to the compiler (0: read at run time).
+    template <int n_shapes_fixed, int n_points_fixed>
+    void add_cell_diagonal_with_sizes(const cell_iterator &cell, double *local) const;
 
     dealii::MatrixFree<dim, double>      data;
     std::set<dealii::types::boundary_id> face_term_ids;
@@ -104,6 +127,13 @@ namespace riprap {
     /// Batch * lanes + lane of each active cell, and of each (cell, face) on a
     /// boundary with terms (numbers::invalid_unsigned_int elsewhere).
     std::vector<unsigned int> cell_slot, face_slot;
+    /// For entry i of the evaluators' DoF values (component by component, each
+    /// lexicographic), the element's number of that DoF.
+    std::vector<unsigned int> element_dof;
+    /// phi_i^2, phi_i phi_i' and phi_i'^2 of the one-dimensional shape functions at the
+    /// one-dimensional points q: entry i * n_points_1d + q.
+    std::vector<double> squares_1d, products_1d, derivative_squares_1d;
+    unsigned int        n_points_1d = 0;
     /// The cell evaluator of evaluate(), built once per reinit() rather than per cell.
     struct PointEvaluator;
     std::unique_ptr<PointEvaluator> point_evaluator;
