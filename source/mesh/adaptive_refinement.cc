@@ -48,9 +48,17 @@ namespace riprap {
     prm.declare_entry("free surface band cells",
                       "3",
                       Integer(1, 100),
-                      "Half-width of the free-surface band in cells of max level; it "
-                      "must exceed the distance the surface travels between two "
-                      "adaptations ('every' steps at the CFL number).");
+                      "Half-width of the free-surface band in cells of max level. "
+                      "Without 'bands look ahead' it must exceed the distance the "
+                      "surface travels between two adaptations ('every' steps at the "
+                      "CFL number).");
+    prm.declare_entry("bands look ahead",
+                      "true",
+                      Bool(),
+                      "Widen the bands ahead of their moving surface by the distance it "
+                      "travels in 'every' steps of the last step's length, so that it "
+                      "stays a band's width from coarser cells until the next "
+                      "adaptation.");
   }
 
   template <int dim>
@@ -66,6 +74,7 @@ namespace riprap {
     max_cells               = prm.get_integer("max cells");
     requested               = split_list(prm.get("indicators"), ',');
     free_surface_band_cells = prm.get_integer("free surface band cells");
+    bands_look_ahead        = prm.get_bool("bands look ahead");
     if (minimum_level > maximum_level)
       file.fail("refinement/min level",
                 "min level " + std::to_string(minimum_level) + " is above max level " +
@@ -124,7 +133,8 @@ namespace riprap {
 
   template <int dim>
   void AdaptiveRefinement<dim>::mark_cells(
-    dealii::parallel::distributed::Triangulation<dim> &triangulation) const
+    dealii::parallel::distributed::Triangulation<dim> &triangulation,
+    const double                                       time_step) const
   {
     dealii::Vector<float> total(triangulation.n_active_cells());
     dealii::Vector<float> single(triangulation.n_active_cells());
@@ -154,7 +164,10 @@ namespace riprap {
         for (const auto &entry : bands)
           {
             band = 0;
-            entry.second(free_surface_band_cells, maximum_level, band);
+            entry.second(free_surface_band_cells,
+                         maximum_level,
+                         bands_look_ahead ? every * time_step : 0,
+                         band);
             for (unsigned int i = 0; i < band.size(); ++i)
               in_band[i] = std::max(in_band[i], band[i]);
           }

@@ -184,11 +184,13 @@ namespace riprap {
       flow->estimate_velocity_error(indicator);
     });
     if (two_phase)
-      refinement.add_band(
-        "free surface",
-        [this](const unsigned int cells, const unsigned int level, Vector<float> &band) {
-          phase->free_surface_band(cells, level, band);
-        });
+      refinement.add_band("free surface",
+                          [this](const unsigned int cells,
+                                 const unsigned int level,
+                                 const double       lookahead,
+                                 Vector<float>     &band) {
+                            phase->free_surface_band(cells, level, lookahead, band);
+                          });
 
     control.parse_parameters(file);
     {
@@ -447,7 +449,7 @@ namespace riprap {
   void Scene<dim>::refine_mesh()
   {
     TimerOutput::Scope scope(*timer, "mesh: refine");
-    refinement.mark_cells(triangulation);
+    refinement.mark_cells(triangulation, time_control.previous_step());
     triangulation.prepare_coarsening_and_refinement();
     // The phase first: the flow evaluates the mixture when it takes its new mesh.
     if (phase)

@@ -456,13 +456,50 @@ namespace riprap {
   template <int dim>
   void PhaseField<dim>::free_surface_band(const unsigned int     cells,
                                           const unsigned int     level,
+                                          const double           lookahead,
                                           dealii::Vector<float> &band) const
   {
-    dealii::Vector<double> phi(nodal_fe.n_dofs_per_cell());
+    // Each cell's mean velocity from its face fluxes: sum_f F_f (x_f - x_c) / V, exact
+    // for a uniform flow. Before the first step there are no fluxes: nothing moves.
+    const bool moves = lookahead > 0 && flux.size() == faces.faces.size();
+    std::vector<Tensor<1, dim>> velocity(moves ? faces.n_owned : 0);
+    if (moves)
+      {
+        for (unsigned int k = 0; k < faces.faces.size(); ++k)
+          {
+            const auto &face = faces.faces[k];
+            if (faces.is_owned(face.first))
+              velocity[face.first] += flux[k] * (face.centre - faces.centre[face.first]);
+            if (face.second != CellFaces<dim>::no_cell && faces.is_owned(face.second))
+              velocity[face.second] -=
+                flux[k] * (face.centre - faces.centre[face.second]);
+          }
+        for (unsigned int i = 0; i < faces.n_owned; ++i)
+          velocity[i] /= faces.volume[i];
+      }
+    FEValues<dim> centre_values(mapping, nodal_fe, QMidpoint<dim>(), update_gradients);
+    std::vector<Tensor<1, dim>> gradient(1);
+    dealii::Vector<double>      phi(nodal_fe.n_dofs_per_cell());
     for (const auto &cell : nodal_dofs.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           cell->get_dof_values(level_set, phi);
+          // phi at a node moves as d phi/dt = -u.grad phi: over the lookahead it
+          // sweeps from phi to phi - lookahead u.grad phi.
+          double shift = 0;
+          if (moves)
+            {
+              centre_values.reinit(cell);
+              centre_values.get_function_gradients(level_set, gradient);
+              shift = lookahead * (velocity[faces.index(cell_of(cell))] * gradient[0]);
+            }
+          double lowest  = std::numeric_limits<double>::max(),
+                 highest = -std::numeric_limits<double>::max();
+          for (const double value : phi)
+            {
+              lowest  = std::min({lowest, value, value - shift});
+              highest = std::max({highest, value, value - shift});
+            }
           const double finest =
             cell->minimum_vertex_distance() /
             std::pow(2.0, std::max(0, static_cast<int>(level) - cell->level()));
@@ -471,12 +508,9 @@ namespace riprap {
           // can exceed a drop's radius, and a 3D drop two coarse cells across left no
           // level-set zero at all, so the mesh was never refined.
           const double water = fraction(cell);
-          const bool   cut   = (*std::min_element(phi.begin(), phi.end()) <= 0 &&
-                            *std::max_element(phi.begin(), phi.end()) >= 0) ||
-                           (water > 1e-6 && water < 1 - 1e-6);
-          double nearest = std::numeric_limits<double>::max();
-          for (const double value : phi)
-            nearest = std::min(nearest, std::abs(value));
+          const bool   cut =
+            (lowest <= 0 && highest >= 0) || (water > 1e-6 && water < 1 - 1e-6);
+          const double nearest            = std::min(std::abs(lowest), std::abs(highest));
           band[cell->active_cell_index()] = cut || nearest < cells * finest ? 1 : 0;
         }
   }

@@ -24,9 +24,11 @@ namespace riprap {
   public:
     using Indicator = std::function<void(dealii::Vector<float> &)>;
     /// A band: fills 1 for the active cells that must be at `max level`, 0 elsewhere,
-    /// given the band's half-width in cells of that level and the level.
+    /// given the band's half-width in cells of that level, the level, and the time
+    /// until the next adaptation, over which the band should also cover where its
+    /// surface moves (0: where it is now).
     using Band = std::function<void(
-      unsigned int cells, unsigned int level, dealii::Vector<float> &)>;
+      unsigned int cells, unsigned int level, double lookahead, dealii::Vector<float> &)>;
 
     static void declare_parameters(dealii::ParameterHandler &prm);
     void        parse_parameters(const ParameterFile &file);
@@ -48,9 +50,10 @@ namespace riprap {
     /// initial state (0 without bands).
     unsigned int initial_adaptations() const;
 
-    /// Set refine and coarsen flags on @p triangulation (execution is the caller's).
-    void mark_cells(
-      dealii::parallel::distributed::Triangulation<dim> &triangulation) const;
+    /// Set refine and coarsen flags on @p triangulation (execution is the caller's);
+    /// @p time_step, the last one, sets how far ahead the bands look.
+    void mark_cells(dealii::parallel::distributed::Triangulation<dim> &triangulation,
+                    double time_step = 0) const;
 
   private:
     unsigned int                                   every            = 0;
@@ -63,5 +66,6 @@ namespace riprap {
     std::vector<std::pair<std::string, Indicator>> indicators;
     std::vector<std::pair<std::string, Band>>      bands;
     unsigned int                                   free_surface_band_cells = 3;
+    bool                                           bands_look_ahead        = true;
   };
 } // namespace riprap

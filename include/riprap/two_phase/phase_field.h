@@ -130,10 +130,13 @@ namespace riprap {
 
     /**
      * 1 for the active cells within @p cells cells of @p level (the finest) of the
-     * surface phi = 0, or cut by it: the free-surface refinement band.
+     * surface phi = 0, or cut by it, now or at any time over the next @p lookahead
+     * seconds as the surface moves with the last step's face fluxes: the free-surface
+     * refinement band, covering where the surface goes before the next adaptation.
      */
     void free_surface_band(unsigned int           cells,
                            unsigned int           level,
+                           double                 lookahead,
                            dealii::Vector<float> &band) const;
 
     struct Diagnostics
