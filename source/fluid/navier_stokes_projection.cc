@@ -338,9 +338,15 @@ namespace riprap {
       pattern.compress();
       matrix.reinit(pattern);
     };
-    make_pressure_matrix(increment_constraints, pressure_laplace);
-    if (!coefficients->uniform_density())
-      make_pressure_matrix(increment_constraints, density_laplace);
+    // One Poisson operator: the constant Laplacian, or where the density varies the
+    // one assembled with each step's density.
+    if (coefficients->uniform_density())
+      make_pressure_matrix(increment_constraints, pressure_laplace);
+    else
+      {
+        pressure_laplace.clear();
+        make_pressure_matrix(increment_constraints, density_laplace);
+      }
     make_pressure_matrix(pressure_constraints, pressure_mass);
 
     for (Vector *owned : {&velocity_new,
@@ -386,10 +392,14 @@ namespace riprap {
     FullMatrix<double>                   laplace(n_dofs, n_dofs), mass(n_dofs, n_dofs);
     dealii::Vector<double>               units(n_dofs);
     std::vector<types::global_dof_index> dof_indices(n_dofs);
+    // Where the density varies the Poisson operator is density_laplace instead,
+    // assembled with the divergence at each step.
+    const bool constant_laplacian = coefficients->uniform_density();
 
-    pressure_laplace = 0;
-    pressure_mass    = 0;
-    unit_integrals   = 0;
+    if (constant_laplacian)
+      pressure_laplace = 0;
+    pressure_mass  = 0;
+    unit_integrals = 0;
     for (const auto &cell : pressure_dofs.active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -404,24 +414,29 @@ namespace riprap {
                 units(i) += phi_i;
                 for (unsigned int j = 0; j < n_dofs; ++j)
                   {
-                    laplace(i, j) += fe_values.shape_grad(i, q) *
-                                     fe_values.shape_grad(j, q) * fe_values.JxW(q);
+                    if (constant_laplacian)
+                      laplace(i, j) += fe_values.shape_grad(i, q) *
+                                       fe_values.shape_grad(j, q) * fe_values.JxW(q);
                     mass(i, j) += phi_i * fe_values.shape_value(j, q);
                   }
               }
           cell->get_dof_indices(dof_indices);
-          increment_constraints.distribute_local_to_global(
-            laplace, units, dof_indices, pressure_laplace, unit_integrals);
+          if (constant_laplacian)
+            increment_constraints.distribute_local_to_global(
+              laplace, units, dof_indices, pressure_laplace, unit_integrals);
+          else
+            increment_constraints.distribute_local_to_global(
+              units, dof_indices, unit_integrals);
           pressure_constraints.distribute_local_to_global(
             mass, dof_indices, pressure_mass);
         }
-    pressure_laplace.compress(VectorOperation::add);
     pressure_mass.compress(VectorOperation::add);
     unit_integrals.compress(VectorOperation::add);
-
-    // Where the density varies the Poisson operator is density_laplace instead.
-    if (coefficients->uniform_density())
-      laplace_preconditioner.initialize(pressure_laplace, poisson_amg_data());
+    if (constant_laplacian)
+      {
+        pressure_laplace.compress(VectorOperation::add);
+        laplace_preconditioner.initialize(pressure_laplace, poisson_amg_data());
+      }
     mass_preconditioner.initialize(pressure_mass);
   }
 
@@ -459,7 +474,7 @@ namespace riprap {
     domain_drag_share   = 0;
     update_ghosts();
     velocity_new = velocity_old;
-    assemble_divergence(0);
+    assemble_divergence(0, false);
   }
 
   template <int dim>
@@ -1265,7 +1280,7 @@ namespace riprap {
 
   template <int dim>
   void NavierStokesProjection<dim>::assemble_divergence(
-    const double increment_coefficient)
+    const double increment_coefficient, const bool with_poisson_operator)
   {
     const QGauss<dim> quadrature(velocity_fe.degree + 1);
     // The velocity at the points: from the matrix-free operator where there is one
@@ -1290,12 +1305,13 @@ namespace riprap {
     std::vector<Tensor<2, dim>> gradient(through_operator ? quadrature.size() : 0);
     // Where the density varies, the operator -div((chi/rho) grad phi) of this step is
     // assembled here too: it needs the same cells and coefficients.
-    const bool    variable_density = !coefficients->uniform_density();
+    const bool density_laplacian =
+      with_poisson_operator && !coefficients->uniform_density();
     FEValues<dim> pressure_values(
       mapping,
       *pressure_fe,
       quadrature,
-      update_values | (variable_density ? update_gradients : update_default));
+      update_values | (density_laplacian ? update_gradients : update_default));
     const FEValuesExtractors::Vector velocities(0);
     const unsigned int               n_dofs = pressure_fe->n_dofs_per_cell();
     const unsigned int               n_q    = quadrature.size();
@@ -1312,7 +1328,7 @@ namespace riprap {
     VectorLayout::RelevantVector divergence_sum, rotational_sum;
     pressure_layout.make_relevant(divergence_sum);
     pressure_layout.make_relevant(rotational_sum);
-    if (variable_density)
+    if (density_laplacian)
       density_laplace = 0;
     for (const auto &cell : velocity_dofs.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -1345,7 +1361,7 @@ namespace riprap {
           for (unsigned int q = 0; q < n_q; ++q)
             {
               const double JxW = base_values.JxW(q);
-              if (variable_density)
+              if (density_laplacian)
                 for (unsigned int i = 0; i < n_dofs; ++i)
                   for (unsigned int j = 0; j < n_dofs; ++j)
                     local_laplace(i, j) += chi / values.density[q] *
@@ -1373,13 +1389,13 @@ namespace riprap {
             local_divergence, dof_indices, divergence_sum);
           pressure_constraints.distribute_local_to_global(
             local_rotational, dof_indices, rotational_sum);
-          if (variable_density)
+          if (density_laplacian)
             increment_constraints.distribute_local_to_global(
               local_laplace, dof_indices, density_laplace);
         }
     pressure_layout.finish_assembly(divergence_sum, divergence_rhs);
     pressure_layout.finish_assembly(rotational_sum, rotational_rhs);
-    if (variable_density)
+    if (density_laplacian)
       density_laplace.compress(VectorOperation::add);
 
     current_diagnostics.kinetic_energy = Utilities::MPI::sum(energy, communicator);
@@ -1466,7 +1482,9 @@ namespace riprap {
     velocity_new  = velocity_old;
     velocity_rate = 0;
     update_ghosts();
-    assemble_divergence(0);
+    // The diagnostics on the new mesh (the CFL rate decides the next step); the next
+    // step assembles the rest.
+    assemble_divergence(0, false);
   }
 
   template <int dim>

@@ -152,8 +152,10 @@ namespace riprap {
       return momentum_preconditioner_kind ==
              FluidParameters::MomentumPreconditioner::matrix_free;
     }
-    /// Divergence terms for the pressure step and the diagnostics of the new velocity.
-    void assemble_divergence(double increment_coefficient);
+    /// Divergence terms for the pressure step and the diagnostics of the new velocity;
+    /// with @p with_poisson_operator also the variable-density Poisson operator.
+    void assemble_divergence(double increment_coefficient,
+                             bool   with_poisson_operator = true);
     void update_ghosts();
     void create_transfers();
     /// The time levels the scheme needs, velocity and pressure side, their ghosts
