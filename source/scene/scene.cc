@@ -278,7 +278,8 @@ namespace riprap {
                                  "phase_substeps",
                                  "drag_share",
                                  "surface_front",
-                                 "water_front"})
+                                 "water_front",
+                                 "coarse_surface_cells"})
         csv_columns.emplace_back(column);
     for (const auto id : force_boundaries)
       for (unsigned int d = 0; d < dim; ++d)
@@ -509,7 +510,8 @@ namespace riprap {
                     static_cast<double>(phase_diagnostics.substeps),
                     statistics.drag_share,
                     phase_diagnostics.surface_front,
-                    phase_diagnostics.water_front});
+                    phase_diagnostics.water_front,
+                    static_cast<double>(phase_diagnostics.coarse_surface_cells)});
       }
     for (const auto id : force_boundaries)
       {

@@ -681,7 +681,9 @@ namespace riprap {
                 }
             }
         }
-    double water_front = -std::numeric_limits<double>::max();
+    double       water_front  = -std::numeric_limits<double>::max();
+    unsigned int coarse_mixed = 0;
+    const int    finest_level = static_cast<int>(triangulation.n_global_levels()) - 1;
     for (const auto &cell : cell_dofs.active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -690,7 +692,11 @@ namespace riprap {
           if (a >= 0.5)
             water_front = std::max(
               water_front, faces.centre[i][0] + (a - 0.5) * cell->extent_in_direction(0));
+          if (a > 0.01 && a < 0.99 && cell->level() < finest_level)
+            ++coarse_mixed;
         }
+    current_diagnostics.coarse_surface_cells =
+      Utilities::MPI::sum(coarse_mixed, communicator);
     water_front                       = Utilities::MPI::max(water_front, communicator);
     current_diagnostics.water_front   = water_front > -std::numeric_limits<double>::max()
                                           ? water_front

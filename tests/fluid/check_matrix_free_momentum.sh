@@ -13,9 +13,9 @@ for kind in jacobi matrix-free; do
     printf 'subsection output\n  set directory = %s\nend\n' "$kind"; } > "$kind.prm"
   mpirun -np 2 "$riprap" "$kind.prm" > "$kind.log" 2>&1 ||
     { echo "FAILED: the run with '$kind'"; tail -20 "$kind.log"; exit 1; }
-  # step .. dofs, max_speed, water_volume .. water_front: all but the iteration counts
-  # and the wall time.
-  cut -d, -f1-8,12,14- "$kind/time_series.csv" > "$kind.csv"
+  # step .. dofs, max_speed, water_volume .. water_front: all but the iteration counts,
+  # the wall time and the count of coarse surface cells (a threshold on alpha).
+  cut -d, -f1-8,12,14-23 "$kind/time_series.csv" > "$kind.csv"
 done
 if ! numdiff -q -s ',\n' -r 1e-6 -a 1e-9 jacobi.csv matrix-free.csv > diff.txt; then
   echo "FAILED: the runs differ"; numdiff -s ',\n' -r 1e-6 -a 1e-9 jacobi.csv matrix-free.csv | head -20

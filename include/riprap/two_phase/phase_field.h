@@ -156,7 +156,10 @@ namespace riprap {
       /// Largest x the water reaches by its cells: x_c + (alpha_1 - 1/2) h_x over the
       /// cells with alpha_1 >= 1/2, as a finite-volume code measures its surface. The
       /// level-set zero of the smoothed field falls behind it at a thin tongue.
-      double       water_front           = 0;
+      double water_front = 0;
+      /// Cells holding both phases (alpha_1 in (0.01, 0.99)) coarser than the mesh's
+      /// finest cells: 0 while a refinement band keeps up with the surface.
+      unsigned int coarse_surface_cells  = 0;
       unsigned int correction_iterations = 0;
     };
     const Diagnostics &diagnostics() const;
