@@ -53,7 +53,7 @@ namespace riprap {
                       "surface travels between two adaptations ('every' steps at the "
                       "CFL number).");
     prm.declare_entry("bands look ahead",
-                      "true",
+                      "false",
                       Bool(),
                       "Widen the bands ahead of their moving surface by the distance it "
                       "travels in 'every' steps of the last step's length, so that it "

@@ -66,6 +66,6 @@ namespace riprap {
     std::vector<std::pair<std::string, Indicator>> indicators;
     std::vector<std::pair<std::string, Band>>      bands;
     unsigned int                                   free_surface_band_cells = 3;
-    bool                                           bands_look_ahead        = true;
+    bool                                           bands_look_ahead        = false;
   };
 } // namespace riprap
