@@ -129,9 +129,7 @@ end
     velocity_dofs.distribute_dofs(velocity_fe);
     IndexSet relevant;
     DoFTools::extract_locally_relevant_dofs(velocity_dofs, relevant);
-    TrilinosWrappers::MPI::Vector owned(velocity_dofs.locally_owned_dofs(),
-                                        MPI_COMM_WORLD);
-    TrilinosWrappers::MPI::Vector velocity(
+    LinearAlgebra::distributed::Vector<double> velocity(
       velocity_dofs.locally_owned_dofs(), relevant, MPI_COMM_WORLD);
 
     Outcome outcome;
@@ -140,8 +138,8 @@ end
     while (time < end_time - 1e-12)
       {
         velocity_function.set_time(time);
-        VectorTools::interpolate(mapping, velocity_dofs, velocity_function, owned);
-        velocity = owned;
+        VectorTools::interpolate(mapping, velocity_dofs, velocity_function, velocity);
+        velocity.update_ghost_values();
         phase.prepare_fluxes(velocity_dofs, velocity);
         const double dt = std::min(phase.max_step(), end_time - time);
         time += dt;
