@@ -6,19 +6,8 @@
 // and an observed order >= 1 of the L1 shape error against the initial shape, to which
 // both flows return. The velocity is a Q2 interpolant, as the flow solver's would be,
 // so the per-cell divergence correction is part of what is tested.
+#include "../phase_field_alone.h"
 #include "../riprap_harness.h"
-
-#include <riprap/core/parameter_file.h>
-#include <riprap/mesh/create_mesh.h>
-#include <riprap/scene/scene.h>
-#include <riprap/two_phase/phase_field.h>
-
-#include <deal.II/base/function.h>
-#include <deal.II/dofs/dof_tools.h>
-#include <deal.II/fe/fe_q.h>
-#include <deal.II/fe/fe_system.h>
-#include <deal.II/fe/mapping_q.h>
-#include <deal.II/numerics/vector_tools_interpolate.h>
 
 #include <iomanip>
 #include <map>
@@ -81,12 +70,11 @@ namespace {
                  const std::function<bool(const Point<2> &)> &shape,
                  const std::string                           &condition)
   {
-    const auto              file = riprap::read_scene_text("advection",
-                                              R"(
+    riprap_tests::PhaseFieldAlone<2> scene(R"(
 subsection mesh
   set box = 0, 0 : 1, 1
-  set repetitions = )" + std::to_string(cells) + ", " +
-                                                std::to_string(cells) + R"(
+  set repetitions = )" + std::to_string(cells) +
+                                           ", " + std::to_string(cells) + R"(
   subsection boundary 0
     set condition = )" + condition + R"(
   end
@@ -105,32 +93,13 @@ subsection phases
   set surface tension = 0
 end
 )");
-    riprap::MeshParameters  mesh;
-    riprap::PhaseParameters phases;
-    mesh.parse_parameters(file, 2);
-    phases.parse_parameters(file, 2);
-
-    parallel::distributed::Triangulation<2> triangulation(MPI_COMM_WORLD);
-    riprap::create_mesh(triangulation, mesh, file);
-    const MappingQ<2> mapping(1);
-    TimerOutput       timer(
-      MPI_COMM_WORLD, std::cout, TimerOutput::never, TimerOutput::wall_times);
-    riprap::PhaseField<2> phase(triangulation, mapping, phases, mesh, timer);
-    phase.setup_dofs();
+    auto                            &phase = *scene.phase;
     phase.set_initial_water(shape);
     const double             initial_volume = phase.diagnostics().water_volume;
     std::map<CellId, double> initial;
-    for (const auto &cell : triangulation.active_cell_iterators())
+    for (const auto &cell : scene.triangulation.active_cell_iterators())
       if (cell->is_locally_owned())
         initial[cell->id()] = phase.fraction(cell);
-
-    const FESystem<2> velocity_fe(FE_Q<2>(2), 2);
-    DoFHandler<2>     velocity_dofs(triangulation);
-    velocity_dofs.distribute_dofs(velocity_fe);
-    IndexSet relevant;
-    DoFTools::extract_locally_relevant_dofs(velocity_dofs, relevant);
-    LinearAlgebra::distributed::Vector<double> velocity(
-      velocity_dofs.locally_owned_dofs(), relevant, MPI_COMM_WORLD);
 
     Outcome outcome;
     double  time   = 0;
@@ -138,9 +107,7 @@ end
     while (time < end_time - 1e-12)
       {
         velocity_function.set_time(time);
-        VectorTools::interpolate(mapping, velocity_dofs, velocity_function, velocity);
-        velocity.update_ghost_values();
-        phase.prepare_fluxes(velocity_dofs, velocity);
+        scene.prepare_fluxes(velocity_function);
         const double dt = std::min(phase.max_step(), end_time - time);
         time += dt;
         phase.advance(dt, time);
@@ -153,7 +120,7 @@ end
                                     phase.diagnostics().water_inflow - initial_volume) /
                            initial_volume;
     double shape_error = 0;
-    for (const auto &cell : triangulation.active_cell_iterators())
+    for (const auto &cell : scene.triangulation.active_cell_iterators())
       if (cell->is_locally_owned())
         shape_error +=
           std::abs(phase.fraction(cell) - initial[cell->id()]) * cell->measure();

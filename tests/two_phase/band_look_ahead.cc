@@ -3,19 +3,8 @@
 // over T = 0.2. The band of half-width 2 cells without looking ahead covers the cells
 // within 2 cells of x = 0.3 only; looking ahead over T, every cell from 2 cells behind
 // x = 0.3 to 2 cells ahead of x = 0.5, and none beyond a cell more on either side.
+#include "../phase_field_alone.h"
 #include "../riprap_harness.h"
-
-#include <riprap/core/parameter_file.h>
-#include <riprap/mesh/create_mesh.h>
-#include <riprap/scene/scene.h>
-#include <riprap/two_phase/phase_field.h>
-
-#include <deal.II/base/function.h>
-#include <deal.II/dofs/dof_tools.h>
-#include <deal.II/fe/fe_q.h>
-#include <deal.II/fe/fe_system.h>
-#include <deal.II/fe/mapping_q.h>
-#include <deal.II/numerics/vector_tools_interpolate.h>
 
 #include <sstream>
 
@@ -23,8 +12,8 @@ using namespace dealii;
 
 int main(int argc, char **argv)
 {
-  riprap_tests::Harness   test(argc, argv);
-  const auto              file = riprap::read_scene_text("band", R"(
+  riprap_tests::Harness            test(argc, argv);
+  riprap_tests::PhaseFieldAlone<2> scene(R"(
 subsection mesh
   set box = 0, 0 : 1, 1
   set repetitions = 40, 40
@@ -45,44 +34,21 @@ subsection phases
   set surface tension = 0
 end
 )");
-  riprap::MeshParameters  mesh;
-  riprap::PhaseParameters phases;
-  mesh.parse_parameters(file, 2);
-  phases.parse_parameters(file, 2);
-  parallel::distributed::Triangulation<2> triangulation(MPI_COMM_WORLD);
-  riprap::create_mesh(triangulation, mesh, file);
-  const MappingQ<2> mapping(1);
-  TimerOutput       timer(
-    MPI_COMM_WORLD, std::cout, TimerOutput::never, TimerOutput::wall_times);
-  riprap::PhaseField<2> phase(triangulation, mapping, phases, mesh, timer);
-  phase.setup_dofs();
+  auto                            &phase = *scene.phase;
   phase.set_initial_water([](const Point<2> &p) {
     return p[0] < 0.3;
   });
-
-  const FESystem<2> velocity_fe(FE_Q<2>(2), 2);
-  DoFHandler<2>     velocity_dofs(triangulation);
-  velocity_dofs.distribute_dofs(velocity_fe);
-  IndexSet relevant;
-  DoFTools::extract_locally_relevant_dofs(velocity_dofs, relevant);
-  LinearAlgebra::distributed::Vector<double> velocity(
-    velocity_dofs.locally_owned_dofs(), relevant, MPI_COMM_WORLD);
-  VectorTools::interpolate(mapping,
-                           velocity_dofs,
-                           Functions::ConstantFunction<2>(std::vector<double>{1, 0}),
-                           velocity);
-  velocity.update_ghost_values();
-  phase.prepare_fluxes(velocity_dofs, velocity);
+  scene.prepare_fluxes(Functions::ConstantFunction<2>(std::vector<double>{1, 0}));
 
   const double h = 1.0 / 40;
   // Whether the band of @p lookahead holds every cell with its centre in [from, to]
   // and none outside [from - h, to + h].
   const auto band_covers =
     [&](const double lookahead, const double from, const double to) {
-      Vector<float> band(triangulation.n_active_cells());
+      Vector<float> band(scene.triangulation.n_active_cells());
       phase.free_surface_band(2, 0, lookahead, band);
       unsigned int missing = 0, extra = 0;
-      for (const auto &cell : triangulation.active_cell_iterators())
+      for (const auto &cell : scene.triangulation.active_cell_iterators())
         if (cell->is_locally_owned())
           {
             const double x       = cell->center()[0];
