@@ -370,10 +370,8 @@ namespace riprap {
                           &rotational_rhs,
                           &unit_integrals})
       pressure_layout.make_owned(*owned);
-    for (Vector *ghosted : {&pressure_old_ghosted,
-                            &increment_old_ghosted,
-                            &increment_older_ghosted,
-                            &pressure_predictor_ghosted})
+    for (Vector *ghosted :
+         {&pressure_old_ghosted, &increment_old_ghosted, &increment_older_ghosted})
       pressure_layout.make_ghosted(*ghosted);
 
     domain_volume = GridTools::volume(triangulation, mapping);
@@ -530,7 +528,7 @@ namespace riprap {
       Vector predictor = pressure_old;
       predictor.add(-a1 / dt * increment_scale, increment_old);
       predictor.add(-a2 / dt * old_increment_scale, increment_older);
-      pressure_layout.copy_with_ghosts(predictor, pressure_predictor_ghosted);
+      pressure_layout.copy_with_ghosts(predictor, pressure_predictor_values);
     }
 
     statistics.drag_share = domain_drag_share;
@@ -804,7 +802,7 @@ namespace riprap {
           pressure_values.reinit(typename DoFHandler<dim>::active_cell_iterator(
             &triangulation, cell->level(), cell->index(), &pressure_dofs));
           read_velocities(cell);
-          pressure_values.get_function_values(pressure_predictor_ghosted, predictor);
+          pressure_values.get_function_values(pressure_predictor_values, predictor);
           coefficients->evaluate(
             cell, quadrature, base_values.get_quadrature_points(), time, values);
           const double h = cell->minimum_vertex_distance();

@@ -220,6 +220,10 @@ namespace riprap {
     VectorLayout velocity_layout, pressure_layout;
     /// u^n with its ghosts in a deal.II vector, for all that reads it at points.
     VectorLayout::RelevantVector velocity_values;
+    /// The pressure predictor p# with its ghosts, read at every cell's points by the
+    /// momentum assembly: a deal.II vector finds its entries by an offset where Epetra's
+    /// ghosted map needs a hash lookup.
+    VectorLayout::RelevantVector pressure_predictor_values;
     // Time levels (owned) and their ghosted copies for assembly, output and the
     // transfers.
     Vector velocity_new, velocity_old, velocity_older, velocity_rate;
@@ -227,7 +231,7 @@ namespace riprap {
     Vector velocity_old_ghosted, velocity_older_ghosted, velocity_rate_ghosted;
     Vector pressure_old_ghosted, increment_old_ghosted, increment_older_ghosted;
     Vector extrapolated_velocity, extrapolated_velocity_ghosted, initial_guess;
-    Vector velocity_history_ghosted, pressure_predictor_ghosted;
+    Vector velocity_history_ghosted;
     Vector momentum_rhs, divergence_rhs, rotational_rhs, unit_integrals;
 
     // History of the scheme: steps taken, previous step, and dt / a0 of the steps
