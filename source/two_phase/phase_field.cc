@@ -484,6 +484,7 @@ namespace riprap {
       if (cell->is_locally_owned())
         {
           cell->get_dof_values(level_set, phi);
+          const unsigned int index = faces.index(cell_of(cell));
           // phi at a node moves as d phi/dt = -u.grad phi: over the lookahead it
           // sweeps from phi to phi - lookahead u.grad phi.
           double shift = 0;
@@ -491,7 +492,7 @@ namespace riprap {
             {
               centre_values.reinit(cell);
               centre_values.get_function_gradients(level_set, gradient);
-              shift = lookahead * (velocity[faces.index(cell_of(cell))] * gradient[0]);
+              shift = lookahead * (velocity[index] * gradient[0]);
             }
           double lowest  = std::numeric_limits<double>::max(),
                  highest = -std::numeric_limits<double>::max();
@@ -507,7 +508,7 @@ namespace riprap {
           // has no zero: on a coarse first mesh the smoothing length (two of its cells)
           // can exceed a drop's radius, and a 3D drop two coarse cells across left no
           // level-set zero at all, so the mesh was never refined.
-          const double water = fraction(cell);
+          const double water = alpha.local_element(index);
           const bool   cut =
             (lowest <= 0 && highest >= 0) || (water > 1e-6 && water < 1 - 1e-6);
           const double nearest            = std::min(std::abs(lowest), std::abs(highest));
