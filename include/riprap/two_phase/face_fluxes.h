@@ -25,9 +25,10 @@ namespace riprap {
    *
    * Where the mapping is affine (degree 1 on a parallelepiped cell) the flux of a face
    * is its area vector dotted with sum_i w_i u_i over the velocity's nodes on it, w_i
-   * the integral of the scalar shape function i over the reference face: a tenth of
-   * the cost of evaluating the velocity at face quadrature points. Elsewhere the
-   * velocity is integrated by quadrature.
+   * the integral of the scalar shape function i over the reference face, with the
+   * local indices of those nodes found once per mesh: on the paper's channel the
+   * fluxes with their correction take a sixth of the time of face quadrature.
+   * Elsewhere the velocity is integrated by quadrature.
    */
   template <int dim>
   class FaceFluxes
