@@ -478,8 +478,7 @@ namespace riprap {
           velocity[i] /= faces.volume[i];
       }
     FEValues<dim> centre_values(mapping, nodal_fe, QMidpoint<dim>(), update_gradients);
-    std::vector<Tensor<1, dim>> gradient(1);
-    dealii::Vector<double>      phi(nodal_fe.n_dofs_per_cell());
+    dealii::Vector<double> phi(nodal_fe.n_dofs_per_cell());
     for (const auto &cell : nodal_dofs.active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -490,9 +489,12 @@ namespace riprap {
           double shift = 0;
           if (moves)
             {
+              // grad phi at the centre from the nodal values already read.
               centre_values.reinit(cell);
-              centre_values.get_function_gradients(level_set, gradient);
-              shift = lookahead * (velocity[index] * gradient[0]);
+              Tensor<1, dim> gradient;
+              for (const unsigned int i : centre_values.dof_indices())
+                gradient += phi(i) * centre_values.shape_grad(i, 0);
+              shift = lookahead * (velocity[index] * gradient);
             }
           double lowest  = std::numeric_limits<double>::max(),
                  highest = -std::numeric_limits<double>::max();
