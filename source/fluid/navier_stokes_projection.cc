@@ -497,8 +497,11 @@ namespace riprap {
 
     // BDF coefficients a0 u^(n+1) + a1 u^n + a2 u^(n-1) for a step ratio omega.
     double a0 = 1, a1 = -1, a2 = 0, extrapolation = 0;
-    // With a varying density the energy-consistent mass term above is first order.
-    if (steps_taken > 0 && coefficients->uniform_density())
+    // The energy-consistent mass term that a density with jumps on the faces takes is
+    // first order (assemble_momentum()).
+    const bool second_order =
+      coefficients->uniform_density() || coefficients->continuous_density();
+    if (steps_taken > 0 && second_order)
       {
         const double omega = dt / previous_dt;
         a0                 = (1 + 2 * omega) / (1 + omega);
@@ -537,7 +540,7 @@ namespace riprap {
       // Only inlet values change with time; the rest is rebuilt with the mesh.
       if (!inlet_velocity.empty())
         make_velocity_constraints(new_time);
-      assemble_momentum(new_time, a0 / dt);
+      assemble_momentum(new_time, a0 / dt, 1 / dt);
     }
     {
       TimerOutput::Scope scope(timer, "fluid: solve momentum");
@@ -617,7 +620,8 @@ namespace riprap {
 
   template <int dim>
   void NavierStokesProjection<dim>::assemble_momentum(const double time,
-                                                      const double mass_coefficient)
+                                                      const double mass_coefficient,
+                                                      const double step_rate)
   {
     const QGauss<dim>     quadrature(velocity_fe.degree + 1);
     const QGauss<dim - 1> face_quadrature(velocity_fe.degree + 1);
@@ -694,7 +698,7 @@ namespace riprap {
     const DragLimit drag_limit =
       balances_mass ? coefficients->drag_limit() : DragLimit::none;
     double                              domain_growth = 0, domain_decay = 0;
-    std::vector<double>                 mass_residual(n_q);
+    std::vector<double>                 mass_residual(n_q), transport_divergence(n_q);
     const bool                          grad_div        = grad_div_coefficient > 0;
     const bool                          lagged_coupling = full_stress || grad_div;
     std::array<FullMatrix<double>, dim> directional_penalty;
@@ -818,30 +822,34 @@ namespace riprap {
               for (auto &matrix : directional_penalty)
                 matrix = 0;
             }
-          // The mass balance R = (rho^(n+1) - rho^n) / dt + div(rho_m u*) at the points
-          // (the step is first order where the density varies: mass_coefficient =
-          // 1/dt). The energy-consistent form below holds a drag R/2 u^(n+1); without
-          // it, the advective form rho^n (u^(n+1) - u^n)/dt + rho_m u*.grad u^(n+1),
-          // the kinetic energy grows by (R |u^(n+1)|^2, 1)/2. The drag is kept, on
-          // the points where R > 0, in the share s that makes the cell's growth with
-          // u* in place of u^(n+1) no more than zero: (R - s max(R, 0), |u*|^2)_K <= 0.
-          // It is assembled as the skew form plus (s max(R, 0) - R)/2 rather than as the
-          // advective form itself, so that the energy balance holds at the quadrature
-          // points exactly, as the sums above see it. s per cell holds back a surge
-          // front, where R > 0 in a layer one cell wide, by a force per area of order
-          // rho |u|^2 that does not vanish with h; the share of the whole domain does
-          // not (doc/method.md).
+          // The mass balance R = (rho^(n+1) - rho^n) / dt + div(rho_m u*) at the points.
+          // The energy-consistent form (below) is the advective form plus a drag
+          // R/2 u^(n+1); the advective form, here with the BDF2 difference,
+          // rho^n (a0 u^(n+1) + a1 u^n + a2 u^(n-1))/dt + rho_m u*.grad u^(n+1),
+          // lets the kinetic energy grow by about (R |u^(n+1)|^2, 1)/2. The drag is
+          // kept, on the points where R > 0, in the share s that makes the cell's
+          // growth with u* in place of u^(n+1) no more than zero:
+          // (R - s max(R, 0), |u*|^2)_K <= 0. The convection is assembled in the skew
+          // form less div(rho_m u*)/2 rather than as the advective form itself, so that
+          // the energy balance holds at the quadrature points exactly, as the sums
+          // above see it. s per cell holds back a surge front, where R > 0 in a layer
+          // one cell wide, by a force per area of order rho |u|^2 that does not vanish
+          // with h; the share of the whole domain does not (doc/method.md). rho^n on
+          // the BDF2 difference is one order short where the density changes in the
+          // step, within the interface's band; everywhere else the step is BDF2.
           double drag_share = 0;
           if (balances_mass)
             {
               double growth = 0, decay = 0;
               for (unsigned int q = 0; q < n_q; ++q)
                 {
-                  mass_residual[q] =
-                    (values.density[q] - values.previous_density[q]) * mass_coefficient +
+                  transport_divergence[q] =
                     advecting[q] * values.density_gradient[q] +
                     0.5 * (values.density[q] + values.previous_density[q]) *
                       advecting_divergence[q];
+                  mass_residual[q] =
+                    (values.density[q] - values.previous_density[q]) * step_rate +
+                    transport_divergence[q];
                   const double rate =
                     mass_residual[q] * advecting[q].norm_square() * base_values.JxW(q);
                   (rate > 0 ? growth : decay) += std::abs(rate);
@@ -867,15 +875,16 @@ namespace riprap {
               const double JxW    = base_values.JxW(q);
               const double mu     = values.viscosity[q] + rho * artificial_viscosity;
               const double mu_JxW = mu * JxW;
-              // A varying density takes the form of Guermond & Quartapelle (2000): the
-              // mass rho_m = (rho^n + rho^(n+1)) / 2 on u^(n+1) against rho^n on u^n,
-              // and the skew-symmetric convection rho_m/2 (u*.grad u . v - u*.grad v .
-              // u), so that a cell whose density grows does not gain kinetic energy from
-              // nowhere. rho_m in the convection is the density the fluxes of alpha_1
-              // (Heun's two stages) carried: with cell densities and rho^(n+1) the jump
-              // of rho that the skew form holds on faces sits one cell ahead of the
-              // water and pushes the air there. With a continuous density the drag of
-              // the form is limited as above (doc/method.md).
+              // A varying density takes the form of Guermond & Quartapelle (2000), first
+              // order: the mass rho_m = (rho^n + rho^(n+1)) / 2 on u^(n+1) against rho^n
+              // on u^n, and the skew-symmetric convection rho_m/2 (u*.grad u . v -
+              // u*.grad v . u), so that a cell whose density grows does not gain kinetic
+              // energy from nowhere. rho_m in the convection is the density the fluxes
+              // of alpha_1 (Heun's two stages) carried: with cell densities and
+              // rho^(n+1) the jump of rho that the skew form holds on faces sits one
+              // cell ahead of the water and pushes the air there. With a continuous
+              // density the form's drag is limited and the step is BDF2, as above
+              // (doc/method.md).
               const double mass =
                 variable_density ? 0.5 * (rho + values.previous_density[q]) : rho;
               const Tensor<1, dim> transport  = mass * advecting[q];
@@ -885,16 +894,17 @@ namespace riprap {
               // the surface), keeps the drag beyond that.
               const double point_share =
                 drag_limit == DragLimit::domain && mass_residual[q] > 0
-                  ? std::max(drag_share, 1 - mass * mass_coefficient / mass_residual[q])
+                  ? std::max(drag_share, 1 - mass * step_rate / mass_residual[q])
                   : drag_share;
-              const double reaction_density =
-                mass * mass_coefficient +
-                (variable_density ? 0 : 0.5 * rho * advecting_divergence[q]) +
-                (balances_mass ? 0.5 * (point_share * std::max(mass_residual[q], 0.0) -
-                                        mass_residual[q])
-                               : 0) +
-                values.penalty[q];
-              const double reaction = reaction_density * JxW;
+              const double time_and_drag =
+                balances_mass
+                  ? values.previous_density[q] * mass_coefficient +
+                      0.5 * (point_share * std::max(mass_residual[q], 0.0) -
+                             transport_divergence[q])
+                  : mass * mass_coefficient +
+                      (variable_density ? 0 : 0.5 * rho * advecting_divergence[q]);
+              const double reaction_density = time_and_drag + values.penalty[q];
+              const double reaction         = reaction_density * JxW;
               // The grad-div penalty g(u, v) = gamma (div u, div v), gamma = c rho h^2
               // a0/dt, as D(u^(n+1), v) - (D - g)(u^n, v) with the part that does not
               // couple the components, D(u, v) = gamma dim sum_c (d_c u_c, d_c v_c):

@@ -66,7 +66,10 @@ end
                 std::abs(phase->diagnostics().water_volume - 0.005) < 1e-12 * 0.005);
 
   // (3) Four times the flow's step with two transport steps in each: the transport stays
-  // within its Courant number, bounded and conservative, and the flow close to (2).
+  // within its Courant number, bounded and conservative, and the flow close to (2). The
+  // momentum step is BDF2 where the density does not change in the step: the kinetic
+  // energy moved by 0.2 %, against 1.3 % when the step was BDF1 wherever the density
+  // varied.
   riprap_tests::SceneRun<2> substepped(
     dam_break_scene("2", "subsection phases\n  set max substeps = 2\nend\n"),
     "dam_break_substeps");
@@ -90,8 +93,8 @@ end
                   substep_phase.max_fraction <= 1 + 1e-6);
   harness.check("substeps: the water volume is conserved to 1e-12",
                 std::abs(substep_phase.water_volume - 0.005) < 1e-12 * 0.005);
-  harness.check("substeps: the kinetic energy within 3 % of one transport step's",
-                std::abs(substep_energy - energy) < 0.03 * energy);
+  harness.check("substeps: the kinetic energy within 0.5 % of one transport step's",
+                std::abs(substep_energy - energy) < 0.005 * energy);
 
   // (4) The drag limited over the whole domain rather than per cell: less of it, so
   // more kinetic energy, but not much more this early.

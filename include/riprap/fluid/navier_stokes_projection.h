@@ -140,8 +140,9 @@ namespace riprap {
     void make_velocity_constraints(double time);
     void assemble_pressure_operators();
     dealii::TrilinosWrappers::PreconditionAMG::AdditionalData poisson_amg_data() const;
-    void          assemble_momentum(double time, double mass_coefficient);
-    void          build_momentum_preconditioner(double mass_coefficient);
+    /// mass_coefficient = a0 / dt of the BDF step, step_rate = 1 / dt.
+    void assemble_momentum(double time, double mass_coefficient, double step_rate);
+    void build_momentum_preconditioner(double mass_coefficient);
     const Vector &boundary_marker(dealii::types::boundary_id id) const;
     unsigned int  solve_momentum(double mass_coefficient);
     unsigned int  solve_momentum_without_matrix();
