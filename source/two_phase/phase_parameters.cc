@@ -96,8 +96,9 @@ namespace riprap {
       "The density of the momentum equation's mass and convection: 'nodal' from "
       "alpha_s, the volume-weighted mean of alpha_1 over the cells around each node "
       "(continuous; the drag of the energy-consistent form is then limited by the mass "
-      "balance at the points); 'cell' from the cell's alpha_1, with the "
-      "energy-consistent form whole. Gravity always takes the cell's alpha_1.");
+      "balance at the points, and the step is BDF2); 'cell' from the cell's alpha_1, "
+      "with the energy-consistent form whole, first order in time. Gravity always "
+      "takes the cell's alpha_1.");
     prm.declare_entry(
       "momentum drag",
       "cell",
