@@ -458,11 +458,11 @@ namespace riprap {
     current_time = time;
     make_velocity_constraints(time);
     VectorTools::interpolate(mapping, velocity_dofs, velocity, velocity_old);
-    velocity_hanging_constraints.distribute(velocity_old);
+    velocity_layout.distribute(velocity_hanging_constraints, velocity_old);
     velocity_older = velocity_old;
     velocity_rate  = 0;
     VectorTools::interpolate(mapping, pressure_dofs, pressure, pressure_old);
-    pressure_constraints.distribute(pressure_old);
+    pressure_layout.distribute(pressure_constraints, pressure_old);
     increment_old       = 0;
     increment_older     = 0;
     steps_taken         = 0;
@@ -1482,9 +1482,9 @@ namespace riprap {
         pressure_transfer->interpolate(pressures);
       }
     for (Vector *v : velocities)
-      velocity_hanging_constraints.distribute(*v);
+      velocity_layout.distribute(velocity_hanging_constraints, *v);
     for (Vector *p : pressures)
-      pressure_constraints.distribute(*p);
+      pressure_layout.distribute(pressure_constraints, *p);
     velocity_transfer.reset();
     pressure_transfer.reset();
     velocity_new  = velocity_old;
