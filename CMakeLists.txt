@@ -29,6 +29,14 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 file(GLOB_RECURSE RIPRAP_SOURCES CONFIGURE_DEPENDS source/*/*.cc)
+# The four-wide momentum kernel (source/fluid/momentum_kernel_avx2.cc) is x86-64 only;
+# it runs where the CPU has AVX2 and FMA, checked at run time.
+set(RIPRAP_AVX2_KERNEL ${CMAKE_SOURCE_DIR}/source/fluid/momentum_kernel_avx2.cc)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(RIPRAP_WITH_AVX2_KERNEL ON)
+else()
+  list(REMOVE_ITEM RIPRAP_SOURCES ${RIPRAP_AVX2_KERNEL})
+endif()
 add_library(riprap_lib SHARED ${RIPRAP_SOURCES})
 set_target_properties(riprap_lib PROPERTIES OUTPUT_NAME riprap)
 target_include_directories(riprap_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
@@ -40,6 +48,14 @@ set_source_files_properties(source/fluid/navier_stokes_projection.cc
   source/fluid/momentum_operator.cc PROPERTIES COMPILE_OPTIONS -O3)
 deal_ii_setup_target(riprap_lib)
 target_precompile_headers(riprap_lib PRIVATE ${CMAKE_SOURCE_DIR}/include/riprap/core/precompiled.h)
+if(RIPRAP_WITH_AVX2_KERNEL)
+  # Its deal.II headers must see its own vectorisation width first: no shared
+  # precompiled header.
+  set_source_files_properties(${RIPRAP_AVX2_KERNEL} PROPERTIES
+    COMPILE_OPTIONS "-O3;-mavx2;-mfma" SKIP_PRECOMPILE_HEADERS ON)
+  set_source_files_properties(source/fluid/momentum_operator.cc PROPERTIES
+    COMPILE_DEFINITIONS RIPRAP_WITH_AVX2_KERNEL)
+endif()
 
 add_executable(riprap source/main.cc)
 target_link_libraries(riprap riprap_lib)

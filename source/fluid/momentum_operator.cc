@@ -1,38 +1,22 @@
-#include <riprap/fluid/momentum_operator.h>
-
-#include <deal.II/base/quadrature_lib.h>
-#include <deal.II/matrix_free/fe_evaluation.h>
-
-#include <functional>
+#include <riprap/fluid/momentum_kernel.h>
 
 namespace riprap {
-  using namespace dealii;
-
   namespace {
-    /// Cells and faces per batch: lane l of batch b holds its data at slot b * lanes + l.
-    constexpr unsigned int lanes = VectorizedArray<double>::size();
-
-    /// The first entry of the points of @p slot in arrays of @p n_points per batch,
-    /// and its lane.
-    std::pair<std::size_t, unsigned int> first_entry_and_lane(const unsigned int slot,
-                                                              const unsigned int n_points)
+    /// Whether the four-wide kernel was built and this CPU can run it.
+    bool simd_kernel_runs_here()
     {
-      Assert(slot != numbers::invalid_unsigned_int, ExcInternalError());
-      return {std::size_t(slot / lanes) * n_points, slot % lanes};
+#ifdef RIPRAP_WITH_AVX2_KERNEL
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+      return false;
+#endif
     }
   } // namespace
 
   template <int dim>
-  struct MomentumOperator<dim>::PointEvaluator
-  {
-    // The degree chosen at run time: the library's precompiled kernels do the work.
-    FEEvaluation<dim, -1, 0, dim, double> phi;
-    // Scratch of add_cell_diagonal(), kept from cell to cell.
-    std::vector<double> weight, buffer, scalar, component;
-  };
-
-  template <int dim>
-  MomentumOperator<dim>::MomentumOperator() = default;
+  MomentumOperator<dim>::MomentumOperator(const bool allow_simd)
+      : allow_simd(allow_simd)
+  {}
 
   template <int dim>
   MomentumOperator<dim>::~MomentumOperator() = default;
@@ -44,210 +28,54 @@ namespace riprap {
                                      const unsigned int                  n_q_points_1d,
                                      const std::set<types::boundary_id> &ids)
   {
-    face_term_ids = ids;
-    typename MatrixFree<dim, double>::AdditionalData additional;
-    additional.tasks_parallel_scheme = MatrixFree<dim, double>::AdditionalData::none;
-    additional.mapping_update_flags =
-      update_values | update_gradients | update_JxW_values;
-    if (!face_term_ids.empty())
-      additional.mapping_update_flags_boundary_faces =
-        update_values | update_gradients | update_JxW_values | update_normal_vectors;
-    data.reinit(mapping, dofs, constraints, QGauss<1>(n_q_points_1d), additional);
-    point_evaluator =
-      std::make_unique<PointEvaluator>(PointEvaluator{{data}, {}, {}, {}, {}});
-
-    const auto &shape_info = data.get_shape_info();
-    element_dof.assign(shape_info.lexicographic_numbering.begin(),
-                       shape_info.lexicographic_numbering.end());
-    const auto &univariate       = shape_info.data.front();
-    n_points_1d                  = n_q_points_1d;
-    const unsigned int n_entries = univariate.shape_values.size();
-    squares_1d.resize(n_entries);
-    products_1d.resize(n_entries);
-    derivative_squares_1d.resize(n_entries);
-    for (unsigned int i = 0; i < n_entries; ++i)
+    // The four-wide kernel is built for the default degree only: the library's
+    // evaluators for other degrees exist for one double.
+    const bool simd = allow_simd && dofs.get_fe().degree == 2 && n_q_points_1d == 3 &&
+                      simd_kernel_runs_here();
+    if (!kernel || simd != simd_kernel)
       {
-        const double value       = univariate.shape_values[i][0];
-        const double derivative  = univariate.shape_gradients[i][0];
-        squares_1d[i]            = value * value;
-        products_1d[i]           = value * derivative;
-        derivative_squares_1d[i] = derivative * derivative;
+#ifdef RIPRAP_WITH_AVX2_KERNEL
+        kernel =
+          simd ? make_avx2_momentum_kernel<dim>()
+               : std::make_unique<MomentumKernel<dim, VectorizedArray<double, 1>, -1>>();
+#else
+        kernel = std::make_unique<MomentumKernel<dim, VectorizedArray<double, 1>, -1>>();
+#endif
+        simd_kernel = simd;
       }
-
-    n_cell_points              = Utilities::pow(n_q_points_1d, dim);
-    n_face_points              = Utilities::pow(n_q_points_1d, dim - 1);
-    const unsigned int n_cells = dofs.get_triangulation().n_active_cells();
-    cell_slot.assign(n_cells, numbers::invalid_unsigned_int);
-    for (unsigned int batch = 0; batch < data.n_cell_batches(); ++batch)
-      for (unsigned int lane = 0; lane < data.n_active_entries_per_cell_batch(batch);
-           ++lane)
-        cell_slot[data.get_cell_iterator(batch, lane)->active_cell_index()] =
-          batch * lanes + lane;
-    const std::size_t cell_entries = data.n_cell_batches() * n_cell_points;
-    reaction.resize(cell_entries);
-    viscosity.resize(cell_entries);
-    grad_div.resize(cell_entries);
-    convection.resize(cell_entries);
-
-    const unsigned int first_face = data.n_inner_face_batches();
-    const unsigned int n_faces    = data.n_boundary_face_batches();
-    face_slot.assign(n_cells * GeometryInfo<dim>::faces_per_cell,
-                     numbers::invalid_unsigned_int);
-    for (unsigned int batch = 0; batch < n_faces; ++batch)
-      if (face_term_ids.count(data.get_boundary_id(first_face + batch)))
-        for (unsigned int lane = 0;
-             lane < data.n_active_entries_per_face_batch(first_face + batch);
-             ++lane)
-          {
-            const auto [cell, face] = data.get_face_iterator(first_face + batch, lane);
-            face_slot[cell->active_cell_index() * GeometryInfo<dim>::faces_per_cell +
-                      face]         = batch * lanes + lane;
-          }
-    face_penalty.resize(n_faces * n_face_points);
-    face_viscosity.resize(n_faces * n_face_points);
+    kernel->reinit(mapping, dofs, constraints, n_q_points_1d, ids);
   }
 
   template <int dim>
-  void MomentumOperator<dim>::set_convection_split(const double new_forward)
+  void MomentumOperator<dim>::set_convection_split(const double forward)
   {
-    forward = new_forward;
+    kernel->set_convection_split(forward);
   }
 
   template <int dim>
   void MomentumOperator<dim>::set_cell(const cell_iterator  &cell,
-                                       const double         *cell_reaction,
-                                       const double         *cell_viscosity,
-                                       const Tensor<1, dim> *cell_convection,
-                                       const double         *cell_grad_div)
+                                       const double         *reaction,
+                                       const double         *viscosity,
+                                       const Tensor<1, dim> *convection,
+                                       const double         *grad_div)
   {
-    const auto [first, lane] =
-      first_entry_and_lane(cell_slot[cell->active_cell_index()], n_cell_points);
-    for (unsigned int q = 0; q < n_cell_points; ++q)
-      {
-        reaction[first + q][lane]  = cell_reaction[q];
-        viscosity[first + q][lane] = cell_viscosity[q];
-        grad_div[first + q][lane]  = cell_grad_div[q];
-        for (unsigned int d = 0; d < dim; ++d)
-          convection[first + q][d][lane] = cell_convection[q][d];
-      }
+    kernel->set_cell(cell, reaction, viscosity, convection, grad_div);
   }
 
   template <int dim>
   void MomentumOperator<dim>::set_face(const cell_iterator &cell,
                                        const unsigned int   face,
                                        const double        *penalty,
-                                       const double        *face_mu)
+                                       const double        *viscosity)
   {
-    const auto [first, lane] = first_entry_and_lane(
-      face_slot[cell->active_cell_index() * GeometryInfo<dim>::faces_per_cell + face],
-      n_face_points);
-    for (unsigned int q = 0; q < n_face_points; ++q)
-      {
-        face_penalty[first + q][lane]   = penalty[q];
-        face_viscosity[first + q][lane] = face_mu[q];
-      }
-  }
-
-  template <int dim>
-  void MomentumOperator<dim>::apply(Vector       &dst,
-                                    const Vector &src,
-                                    const bool    plain) const
-  {
-    // The default degree with its loop bounds known to the compiler; the rest with
-    // them chosen at run time.
-    if (data.get_dof_handler().get_fe().degree == 2)
-      apply_with_degree<2, 3>(dst, src, plain);
-    else
-      apply_with_degree<-1, 0>(dst, src, plain);
-  }
-
-  template <int dim>
-  template <int degree, int n_q_points_1d>
-  void MomentumOperator<dim>::apply_with_degree(Vector       &dst,
-                                                const Vector &src,
-                                                const bool    plain) const
-  {
-    using Range                 = std::pair<unsigned int, unsigned int>;
-    using Worker                = std::function<void(
-      const MatrixFree<dim, double> &, Vector &, const Vector &, const Range &)>;
-    const Number forward_share  = make_vectorized_array(forward);
-    const Number backward_share = make_vectorized_array(1 - forward);
-    // On cells and faces alike: u and grad u at the points from the DoFs (the plain
-    // ones, constrained values included, or with the constraints resolved), and back.
-    const auto read_and_evaluate = [plain](auto &phi, const Vector &in) {
-      if (plain)
-        phi.read_dof_values_plain(in);
-      else
-        phi.read_dof_values(in);
-      phi.evaluate(EvaluationFlags::values | EvaluationFlags::gradients);
-    };
-    const auto integrate_and_add = [](auto &phi, Vector &out) {
-      phi.integrate(EvaluationFlags::values | EvaluationFlags::gradients);
-      phi.distribute_local_to_global(out);
-    };
-    const Worker cell_part = [&](const MatrixFree<dim, double> &,
-                                 Vector       &out,
-                                 const Vector &in,
-                                 const Range  &range) {
-      FEEvaluation<dim, degree, n_q_points_1d, dim, double> phi(data);
-      for (unsigned int batch = range.first; batch < range.second; ++batch)
-        {
-          phi.reinit(batch);
-          read_and_evaluate(phi, in);
-          const std::size_t first = batch * n_cell_points;
-          for (unsigned int q = 0; q < n_cell_points; ++q)
-            {
-              const Tensor<1, dim, Number>  u        = phi.get_value(q);
-              const Tensor<2, dim, Number>  gradient = phi.get_gradient(q);
-              const Tensor<1, dim, Number> &c        = convection[first + q];
-              Tensor<1, dim, Number>        value =
-                reaction[first + q] * u + forward_share * (gradient * c);
-              Tensor<2, dim, Number> flux =
-                viscosity[first + q] * gradient - backward_share * outer_product(u, c);
-              for (unsigned int i = 0; i < dim; ++i)
-                flux[i][i] += grad_div[first + q] * gradient[i][i];
-              phi.submit_value(value, q);
-              phi.submit_gradient(flux, q);
-            }
-          integrate_and_add(phi, out);
-        }
-    };
-    const Worker no_inner_faces =
-      [](const MatrixFree<dim, double> &, Vector &, const Vector &, const Range &) {};
-    const Worker boundary_part = [&](const MatrixFree<dim, double> &,
-                                     Vector       &out,
-                                     const Vector &in,
-                                     const Range  &range) {
-      FEFaceEvaluation<dim, degree, n_q_points_1d, dim, double> phi(data, true);
-      for (unsigned int face = range.first; face < range.second; ++face)
-        {
-          if (!face_term_ids.count(data.get_boundary_id(face)))
-            continue;
-          phi.reinit(face);
-          read_and_evaluate(phi, in);
-          const std::size_t first = (face - data.n_inner_face_batches()) * n_face_points;
-          for (unsigned int q = 0; q < n_face_points; ++q)
-            {
-              const Tensor<1, dim, Number> u  = phi.get_value(q);
-              const Number                &mu = face_viscosity[first + q];
-              phi.submit_value(
-                face_penalty[first + q] * u - mu * phi.get_normal_derivative(q), q);
-              phi.submit_normal_derivative(-mu * u, q);
-            }
-          integrate_and_add(phi, out);
-        }
-    };
-    if (face_term_ids.empty())
-      data.cell_loop(cell_part, dst, src, true);
-    else
-      data.loop(cell_part, no_inner_faces, boundary_part, dst, src, true);
+    kernel->set_face(cell, face, penalty, viscosity);
   }
 
   template <int dim>
   void MomentumOperator<dim>::vmult(Vector &dst, const Vector &src) const
   {
-    apply(dst, src, false);
-    for (const unsigned int i : data.get_constrained_dofs())
+    kernel->apply(dst, src, false);
+    for (const unsigned int i : kernel->constrained_dofs())
       dst.local_element(i) = src.local_element(i);
   }
 
@@ -257,14 +85,14 @@ namespace riprap {
   {
     Vector product;
     initialize_dof_vector(product);
-    apply(product, constrained, true);
+    kernel->apply(product, constrained, true);
     rhs -= product;
   }
 
   template <int dim>
   void MomentumOperator<dim>::initialize_dof_vector(Vector &vector) const
   {
-    data.initialize_dof_vector(vector);
+    kernel->initialize_dof_vector(vector);
   }
 
   template <int dim>
@@ -273,27 +101,7 @@ namespace riprap {
                                        Tensor<1, dim>      *values,
                                        Tensor<2, dim>      *gradients) const
   {
-    const unsigned int slot = cell_slot[cell->active_cell_index()];
-    Assert(slot != numbers::invalid_unsigned_int, ExcInternalError());
-    auto &phi = point_evaluator->phi;
-    phi.reinit(slot / lanes);
-    phi.read_dof_values_plain(field);
-    phi.evaluate(gradients ? EvaluationFlags::values | EvaluationFlags::gradients
-                           : EvaluationFlags::values);
-    const unsigned int lane = slot % lanes;
-    for (unsigned int q = 0; q < n_cell_points; ++q)
-      {
-        const Tensor<1, dim, Number> value = phi.get_value(q);
-        for (unsigned int c = 0; c < dim; ++c)
-          values[q][c] = value[c][lane];
-        if (gradients)
-          {
-            const Tensor<2, dim, Number> gradient = phi.get_gradient(q);
-            for (unsigned int c = 0; c < dim; ++c)
-              for (unsigned int d = 0; d < dim; ++d)
-                gradients[q][c][d] = gradient[c][d][lane];
-          }
-      }
+    kernel->evaluate(cell, field, values, gradients);
   }
 
   template <int dim>
@@ -302,174 +110,26 @@ namespace riprap {
                                         const Tensor<2, dim> *gradients,
                                         double               *local) const
   {
-    const unsigned int slot = cell_slot[cell->active_cell_index()];
-    Assert(slot != numbers::invalid_unsigned_int, ExcInternalError());
-    auto &phi = point_evaluator->phi;
-    phi.reinit(slot / lanes);
-    const unsigned int lane = slot % lanes;
-    for (unsigned int q = 0; q < n_cell_points; ++q)
-      {
-        // Every lane the same: only this cell's lane is read back.
-        Tensor<1, dim, Number> value;
-        Tensor<2, dim, Number> gradient;
-        for (unsigned int c = 0; c < dim; ++c)
-          {
-            value[c] = values[q][c];
-            for (unsigned int d = 0; d < dim; ++d)
-              gradient[c][d] = gradients[q][c][d];
-          }
-        phi.submit_value(value, q);
-        phi.submit_gradient(gradient, q);
-      }
-    phi.integrate(EvaluationFlags::values | EvaluationFlags::gradients);
-    for (unsigned int i = 0; i < element_dof.size(); ++i)
-      local[element_dof[i]] = phi.begin_dof_values()[i][lane];
+    kernel->integrate(cell, values, gradients, local);
   }
 
   template <int dim>
   void MomentumOperator<dim>::add_cell_diagonal(const cell_iterator &cell,
                                                 double              *local) const
   {
-    if (n_points_1d == 3 && squares_1d.size() == 9)
-      add_cell_diagonal_with_sizes<3, 3>(cell, local);
-    else
-      add_cell_diagonal_with_sizes<0, 0>(cell, local);
-  }
-
-  template <int dim>
-  template <int n_shapes_fixed, int n_points_fixed>
-  void MomentumOperator<dim>::add_cell_diagonal_with_sizes(const cell_iterator &cell,
-                                                           double *local) const
-  {
-    // Sizes known to the compiler where given (the default degree), else at run time.
-    const unsigned int n        = n_points_fixed > 0 ? n_points_fixed : n_points_1d;
-    const unsigned int n_1d     = n_shapes_fixed > 0
-                                    ? n_shapes_fixed
-                                    : static_cast<unsigned int>(squares_1d.size() / n);
-    const unsigned int n_scalar = Utilities::pow(n_1d, dim);
-    const unsigned int slot     = cell_slot[cell->active_cell_index()];
-    Assert(slot != numbers::invalid_unsigned_int, ExcInternalError());
-    auto &scratch = *point_evaluator;
-    auto &phi     = scratch.phi;
-    phi.reinit(slot / lanes);
-    const unsigned int lane  = slot % lanes;
-    const std::size_t  first = std::size_t(slot / lanes) * n_cell_points;
-
-    // With T = J^-T (T_ij = d xi_j / d x_i) a shape function's gradient is T grad_xi,
-    // so each term of the diagonal is a sum over the points of a weight times a
-    // product over the directions of one of phi^2, phi phi' and phi'^2 (a pattern):
-    // reference directions (j, k), j <= k, are pattern j * dim + k, one direction j
-    // (the convection) dim * dim + j, none (the reaction) the last. The grad-div term
-    // of component c takes patterns (j, k) with its own weights.
-    constexpr unsigned int n_pair_patterns = dim * dim;
-    constexpr unsigned int n_patterns      = n_pair_patterns + dim + 1;
-    constexpr unsigned int none            = n_patterns - 1;
-    auto                  &weight          = scratch.weight;
-    weight.assign((n_patterns + dim * n_pair_patterns) * n_cell_points, 0.0);
-    const auto at = [&](const unsigned int pattern, const unsigned int q) -> double & {
-      return weight[pattern * n_cell_points + q];
-    };
-    const auto directional_at = [&](const unsigned int c,
-                                    const unsigned int pattern,
-                                    const unsigned int q) -> double & {
-      return weight[(n_patterns + c * n_pair_patterns + pattern) * n_cell_points + q];
-    };
-    const double convection_share = 2 * forward - 1;
-    for (unsigned int q = 0; q < n_cell_points; ++q)
-      {
-        const Tensor<2, dim, Number> transform = phi.inverse_jacobian(q);
-        Tensor<2, dim>               t;
-        for (unsigned int i = 0; i < dim; ++i)
-          for (unsigned int j = 0; j < dim; ++j)
-            t[i][j] = transform[i][j][lane];
-        const double JxW = phi.JxW(q)[lane];
-        const double mu  = viscosity[first + q][lane] * JxW;
-        const double g   = grad_div[first + q][lane] * JxW;
-        at(none, q)      = reaction[first + q][lane] * JxW;
-        for (unsigned int j = 0; j < dim; ++j)
-          {
-            double c_j = 0;
-            for (unsigned int i = 0; i < dim; ++i)
-              c_j += convection[first + q][i][lane] * t[i][j];
-            at(n_pair_patterns + j, q) = convection_share * c_j * JxW;
-            for (unsigned int k = j; k < dim; ++k)
-              {
-                const double symmetry = j == k ? 1 : 2;
-                double       g_jk     = 0;
-                for (unsigned int i = 0; i < dim; ++i)
-                  g_jk += t[i][j] * t[i][k];
-                at(j * dim + k, q) = symmetry * mu * g_jk;
-                for (unsigned int c = 0; c < dim; ++c)
-                  directional_at(c, j * dim + k, q) = symmetry * g * t[c][j] * t[c][k];
-              }
-          }
-      }
-
-    // The one-dimensional factor of direction d in a pattern.
-    const auto factor = [&](const unsigned int pattern, const unsigned int d) {
-      if (pattern == none)
-        return squares_1d.data();
-      if (pattern >= n_pair_patterns)
-        return pattern - n_pair_patterns == d ? products_1d.data() : squares_1d.data();
-      const unsigned int j = pattern / dim, k = pattern % dim;
-      if (j == k)
-        return j == d ? derivative_squares_1d.data() : squares_1d.data();
-      return j == d || k == d ? products_1d.data() : squares_1d.data();
-    };
-    // result += sum_q w_q prod_d A_d(i_d, q_d), one direction at a time: the index of
-    // the points along the lowest remaining direction becomes the shape functions'.
-    auto &buffer = scratch.buffer;
-    buffer.resize(2 * std::max(n_cell_points, n_scalar));
-    double    *in = buffer.data(), *out = in + buffer.size() / 2;
-    const auto contract =
-      [&](const unsigned int pattern, const double *w, double *result) {
-        bool zero = true;
-        for (unsigned int q = 0; q < n_cell_points && zero; ++q)
-          zero = w[q] == 0;
-        if (zero) // e.g. the products of different directions on a Cartesian cell
-          return;
-        const double *from        = w;
-        unsigned int  size_before = 1, size_after = Utilities::pow(n, dim - 1);
-        for (unsigned int d = 0; d < dim; ++d)
-          {
-            const double *a = factor(pattern, d);
-            for (unsigned int after = 0; after < size_after; ++after)
-              for (unsigned int i = 0; i < n_1d; ++i)
-                for (unsigned int before = 0; before < size_before; ++before)
-                  {
-                    double sum = 0;
-                    for (unsigned int q = 0; q < n; ++q)
-                      sum += a[i * n + q] * from[(after * n + q) * size_before + before];
-                    out[(after * n_1d + i) * size_before + before] = sum;
-                  }
-            std::swap(in, out);
-            from = in;
-            size_before *= n_1d;
-            size_after /= n;
-          }
-        for (unsigned int i = 0; i < n_scalar; ++i)
-          result[i] += from[i];
-      };
-
-    auto &scalar = scratch.scalar;
-    scalar.assign(n_scalar, 0.0);
-    for (unsigned int p = 0; p < n_patterns; ++p)
-      contract(p, &at(p, 0), scalar.data());
-    auto &component = scratch.component;
-    for (unsigned int c = 0; c < dim; ++c)
-      {
-        component = scalar;
-        for (unsigned int p = 0; p < n_pair_patterns; ++p)
-          contract(p, &directional_at(c, p, 0), component.data());
-        for (unsigned int i = 0; i < n_scalar; ++i)
-          local[element_dof[c * n_scalar + i]] += component[i];
-      }
+    kernel->add_cell_diagonal(cell, local);
   }
 
   template <int dim>
   const std::vector<unsigned int> &MomentumOperator<dim>::constrained_dofs() const
   {
-    return data.get_constrained_dofs();
+    return kernel->constrained_dofs();
+  }
+
+  template <int dim>
+  unsigned int MomentumOperator<dim>::lanes_per_batch() const
+  {
+    return kernel->lanes_per_batch();
   }
 
   template class MomentumOperator<2>;

@@ -1,13 +1,10 @@
 #pragma once
 
-#include <deal.II/base/aligned_vector.h>
 #include <deal.II/base/tensor.h>
-#include <deal.II/base/vectorization.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/mapping.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/la_parallel_vector.h>
-#include <deal.II/matrix_free/matrix_free.h>
 
 #include <memory>
 #include <set>
@@ -16,9 +13,9 @@
 namespace riprap {
   /**
    * The momentum step's operator applied without a matrix, cell by cell with sum
-   * factorisation (deal.II's MatrixFree), on a vector Q_k space whose components it
-   * does not couple:
-   *   (A u, v) = (r u, v) + (mu grad u, grad v) + f (c.grad u, v) - b (u, c.grad v)
+   * factorisation (deal.II's MatrixFree, four cells at a time where the CPU allows), on a
+   * vector Q_k space whose components it does not couple: (A u, v) = (r u, v) + (mu grad
+   * u, grad v) + f (c.grad u, v) - b (u, c.grad v)
    *            + sum_i (g d_i u_i, d_i v_i)
    *            + on the boundary faces that carry terms:
    *              (p u, v) - (mu d_n u, v) - (mu d_n v, u),
@@ -38,7 +35,8 @@ namespace riprap {
     using Vector        = dealii::LinearAlgebra::distributed::Vector<double>;
     using cell_iterator = typename dealii::DoFHandler<dim>::active_cell_iterator;
 
-    MomentumOperator();
+    /// @p allow_simd false keeps the one-double kernel (to compare the two).
+    explicit MomentumOperator(bool allow_simd = true);
     ~MomentumOperator();
 
     /// Rebuild for a new mesh or a new set of constrained DoFs; @p face_term_ids:
@@ -106,36 +104,53 @@ namespace riprap {
     /// Local indices of the locally owned constrained DoFs.
     const std::vector<unsigned int> &constrained_dofs() const;
 
+    /// Cells per SIMD batch of the kernel in use: 4 where the CPU has AVX2 and FMA
+    /// and the default degree is used, else 1 (Debian's deal.II is built without
+    /// SIMD; riprap builds its own four-wide kernel for that case).
+    unsigned int lanes_per_batch() const;
+
+    /// What a kernel of one SIMD width provides (momentum_kernel.h).
+    class Kernel
+    {
+    public:
+      virtual ~Kernel() = default;
+      virtual void reinit(const dealii::Mapping<dim>                 &mapping,
+                          const dealii::DoFHandler<dim>              &dofs,
+                          const dealii::AffineConstraints<double>    &constraints,
+                          unsigned int                                n_q_points_1d,
+                          const std::set<dealii::types::boundary_id> &face_term_ids) = 0;
+      virtual void set_convection_split(double forward)                              = 0;
+      virtual void set_cell(const cell_iterator          &cell,
+                            const double                 *reaction,
+                            const double                 *viscosity,
+                            const dealii::Tensor<1, dim> *convection,
+                            const double                 *grad_div)                                  = 0;
+      virtual void set_face(const cell_iterator &cell,
+                            unsigned int         face,
+                            const double        *penalty,
+                            const double        *viscosity)                                 = 0;
+      /// dst = A src, with the constraints of src resolved, or with @p plain its
+      /// constrained values taken as they are.
+      virtual void apply(Vector &dst, const Vector &src, bool plain) const           = 0;
+      virtual void initialize_dof_vector(Vector &vector) const                       = 0;
+      virtual void evaluate(const cell_iterator    &cell,
+                            const Vector           &field,
+                            dealii::Tensor<1, dim> *values,
+                            dealii::Tensor<2, dim> *gradients) const                 = 0;
+      virtual void integrate(const cell_iterator          &cell,
+                             const dealii::Tensor<1, dim> *values,
+                             const dealii::Tensor<2, dim> *gradients,
+                             double                       *local) const                                    = 0;
+      virtual void add_cell_diagonal(const cell_iterator &cell, double *local) const = 0;
+      virtual const std::vector<unsigned int> &constrained_dofs() const              = 0;
+      virtual unsigned int                     lanes_per_batch() const               = 0;
+    };
+
   private:
-    using Number = dealii::VectorizedArray<double>;
-
-    void apply(Vector &dst, const Vector &src, bool plain) const;
-    template <int degree, int n_q_points_1d>
-    void apply_with_degree(Vector &dst, const Vector &src, bool plain) const;
-    /// add_cell_diagonal() with the number of one-dimensional shape functions and
-    /// points known to the compiler (0: read at run time).
-    template <int n_shapes_fixed, int n_points_fixed>
-    void add_cell_diagonal_with_sizes(const cell_iterator &cell, double *local) const;
-
-    dealii::MatrixFree<dim, double>      data;
-    std::set<dealii::types::boundary_id> face_term_ids;
-    unsigned int                         n_cell_points = 0, n_face_points = 0;
-    double                               forward = 1;
-    dealii::AlignedVector<Number>        reaction, viscosity, grad_div;
-    dealii::AlignedVector<dealii::Tensor<1, dim, Number>> convection;
-    dealii::AlignedVector<Number>                         face_penalty, face_viscosity;
-    /// Batch * lanes + lane of each active cell, and of each (cell, face) on a
-    /// boundary with terms (numbers::invalid_unsigned_int elsewhere).
-    std::vector<unsigned int> cell_slot, face_slot;
-    /// For entry i of the evaluators' DoF values (component by component, each
-    /// lexicographic), the element's number of that DoF.
-    std::vector<unsigned int> element_dof;
-    /// phi_i^2, phi_i phi_i' and phi_i'^2 of the one-dimensional shape functions at the
-    /// one-dimensional points q: entry i * n_points_1d + q.
-    std::vector<double> squares_1d, products_1d, derivative_squares_1d;
-    unsigned int        n_points_1d = 0;
-    /// The cell evaluator of evaluate(), built once per reinit() rather than per cell.
-    struct PointEvaluator;
-    std::unique_ptr<PointEvaluator> point_evaluator;
+    /// Whether reinit() may choose the four-wide kernel.
+    const bool allow_simd;
+    /// Whether the kernel is the four-wide one.
+    bool                    simd_kernel = false;
+    std::unique_ptr<Kernel> kernel;
   };
 } // namespace riprap
