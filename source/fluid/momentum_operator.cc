@@ -127,6 +127,26 @@ namespace riprap {
   }
 
   template <int dim>
+  const std::vector<typename MomentumOperator<dim>::cell_iterator>
+    &MomentumOperator<dim>::cells_in_batch_order() const
+  {
+    return kernel->cells_in_batch_order();
+  }
+
+  template <int dim>
+  MomentumOperator<dim>::Sweep::Sweep(const MomentumOperator &op)
+      : op(op)
+  {
+    op.kernel->begin_sweep();
+  }
+
+  template <int dim>
+  MomentumOperator<dim>::Sweep::~Sweep()
+  {
+    op.kernel->end_sweep();
+  }
+
+  template <int dim>
   unsigned int MomentumOperator<dim>::lanes_per_batch() const
   {
     return kernel->lanes_per_batch();

@@ -24,6 +24,7 @@
 #include <deal.II/numerics/vector_tools_point_value.h>
 
 #include <array>
+#include <optional>
 
 namespace riprap {
   using namespace dealii;
@@ -314,6 +315,7 @@ namespace riprap {
                                   face_term_ids);
         momentum_matrix.clear();
         velocity_layout.make_owned(momentum_diagonal);
+        owned_velocity_cells = momentum_operator->cells_in_batch_order();
       }
     else
       {
@@ -329,6 +331,10 @@ namespace riprap {
           velocity_dofs, coupling, pattern, velocity_constraints, false, rank);
         pattern.compress();
         momentum_matrix.reinit(pattern);
+        owned_velocity_cells.clear();
+        for (const auto &cell : velocity_dofs.active_cell_iterators())
+          if (cell->is_locally_owned())
+            owned_velocity_cells.push_back(cell);
       }
     const auto make_pressure_matrix = [&](const AffineConstraints<double> &constraints,
                                           TrilinosWrappers::SparseMatrix  &matrix) {
@@ -799,347 +805,344 @@ namespace riprap {
     velocity_layout.make_relevant(rhs_sum);
     if (without_matrix)
       velocity_layout.make_relevant(diagonal_sum);
-    for (const auto &cell : velocity_dofs.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          base_values.reinit(typename Triangulation<dim>::active_cell_iterator(cell));
-          pressure_values.reinit(typename DoFHandler<dim>::active_cell_iterator(
-            &triangulation, cell->level(), cell->index(), &pressure_dofs));
-          read_velocities(cell);
-          pressure_values.get_function_values(pressure_predictor_values, predictor);
-          coefficients->evaluate(
-            cell, quadrature, base_values.get_quadrature_points(), time, values);
-          const double h = cell->minimum_vertex_distance();
-          const double artificial_viscosity =
-            entropy_viscosity_limit > 0 ? entropy_viscosity(h / velocity_fe.degree) : 0;
-          local_rhs = 0;
-          if (without_matrix)
-            std::fill(base_diagonal.begin(), base_diagonal.end(), 0.0);
-          else
-            {
-              symmetric_part  = 0;
-              convective_part = 0;
-              for (auto &matrix : directional_penalty)
-                matrix = 0;
-            }
-          // The mass balance R = (rho^(n+1) - rho^n) / dt + div(rho_m u*) at the points.
-          // The energy-consistent form (below) is the advective form plus a drag
-          // R/2 u^(n+1); the advective form, here with the BDF2 difference,
-          // rho^n (a0 u^(n+1) + a1 u^n + a2 u^(n-1))/dt + rho_m u*.grad u^(n+1),
-          // lets the kinetic energy grow by about (R |u^(n+1)|^2, 1)/2. The drag is
-          // kept, on the points where R > 0, in the share s that makes the cell's
-          // growth with u* in place of u^(n+1) no more than zero:
-          // (R - s max(R, 0), |u*|^2)_K <= 0. The convection is assembled in the skew
-          // form less div(rho_m u*)/2 rather than as the advective form itself, so that
-          // the energy balance holds at the quadrature points exactly, as the sums
-          // above see it. s per cell holds back a surge front, where R > 0 in a layer
-          // one cell wide, by a force per area of order rho |u|^2 that does not vanish
-          // with h; the share of the whole domain does not (doc/method.md). rho^n on
-          // the BDF2 difference is one order short where the density changes in the
-          // step, within the interface's band; everywhere else the step is BDF2.
-          double drag_share = 0;
-          if (balances_mass)
-            {
-              double growth = 0, decay = 0;
-              for (unsigned int q = 0; q < n_q; ++q)
+    // In the operator's batch order, each batch's velocities evaluated once.
+    std::optional<typename MomentumOperator<dim>::Sweep> sweep;
+    if (without_matrix)
+      sweep.emplace(*momentum_operator);
+    for (const auto &cell : owned_velocity_cells)
+      {
+        base_values.reinit(typename Triangulation<dim>::active_cell_iterator(cell));
+        pressure_values.reinit(typename DoFHandler<dim>::active_cell_iterator(
+          &triangulation, cell->level(), cell->index(), &pressure_dofs));
+        read_velocities(cell);
+        pressure_values.get_function_values(pressure_predictor_values, predictor);
+        coefficients->evaluate(
+          cell, quadrature, base_values.get_quadrature_points(), time, values);
+        const double h = cell->minimum_vertex_distance();
+        const double artificial_viscosity =
+          entropy_viscosity_limit > 0 ? entropy_viscosity(h / velocity_fe.degree) : 0;
+        local_rhs = 0;
+        if (without_matrix)
+          std::fill(base_diagonal.begin(), base_diagonal.end(), 0.0);
+        else
+          {
+            symmetric_part  = 0;
+            convective_part = 0;
+            for (auto &matrix : directional_penalty)
+              matrix = 0;
+          }
+        // The mass balance R = (rho^(n+1) - rho^n) / dt + div(rho_m u*) at the points.
+        // The energy-consistent form (below) is the advective form plus a drag
+        // R/2 u^(n+1); the advective form, here with the BDF2 difference,
+        // rho^n (a0 u^(n+1) + a1 u^n + a2 u^(n-1))/dt + rho_m u*.grad u^(n+1),
+        // lets the kinetic energy grow by about (R |u^(n+1)|^2, 1)/2. The drag is
+        // kept, on the points where R > 0, in the share s that makes the cell's
+        // growth with u* in place of u^(n+1) no more than zero:
+        // (R - s max(R, 0), |u*|^2)_K <= 0. The convection is assembled in the skew
+        // form less div(rho_m u*)/2 rather than as the advective form itself, so that
+        // the energy balance holds at the quadrature points exactly, as the sums
+        // above see it. s per cell holds back a surge front, where R > 0 in a layer
+        // one cell wide, by a force per area of order rho |u|^2 that does not vanish
+        // with h; the share of the whole domain does not (doc/method.md). rho^n on
+        // the BDF2 difference is one order short where the density changes in the
+        // step, within the interface's band; everywhere else the step is BDF2.
+        double drag_share = 0;
+        if (balances_mass)
+          {
+            double growth = 0, decay = 0;
+            for (unsigned int q = 0; q < n_q; ++q)
+              {
+                transport_divergence[q] =
+                  advecting[q] * values.density_gradient[q] +
+                  0.5 * (values.density[q] + values.previous_density[q]) *
+                    advecting_divergence[q];
+                mass_residual[q] =
+                  (values.density[q] - values.previous_density[q]) * step_rate +
+                  transport_divergence[q];
+                const double rate =
+                  mass_residual[q] * advecting[q].norm_square() * base_values.JxW(q);
+                (rate > 0 ? growth : decay) += std::abs(rate);
+              }
+            if (drag_limit == DragLimit::cell)
+              drag_share = energy_neutral_share(growth, decay);
+            else if (drag_limit == DragLimit::domain)
+              {
+                drag_share = domain_drag_share;
+                domain_growth += growth;
+                domain_decay += decay;
+              }
+          }
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            if (!without_matrix)
+              for (unsigned int b = 0; b < n_base; ++b)
                 {
-                  transport_divergence[q] =
-                    advecting[q] * values.density_gradient[q] +
-                    0.5 * (values.density[q] + values.previous_density[q]) *
-                      advecting_divergence[q];
-                  mass_residual[q] =
-                    (values.density[q] - values.previous_density[q]) * step_rate +
-                    transport_divergence[q];
-                  const double rate =
-                    mass_residual[q] * advecting[q].norm_square() * base_values.JxW(q);
-                  (rate > 0 ? growth : decay) += std::abs(rate);
+                  phi[b]      = base_values.shape_value(b, q);
+                  grad_phi[b] = base_values.shape_grad(b, q);
                 }
-              if (drag_limit == DragLimit::cell)
-                drag_share = energy_neutral_share(growth, decay);
-              else if (drag_limit == DragLimit::domain)
-                {
-                  drag_share = domain_drag_share;
-                  domain_growth += growth;
-                  domain_decay += decay;
-                }
-            }
-          for (unsigned int q = 0; q < n_q; ++q)
-            {
-              if (!without_matrix)
+            const double rho    = values.density[q];
+            const double JxW    = base_values.JxW(q);
+            const double mu     = values.viscosity[q] + rho * artificial_viscosity;
+            const double mu_JxW = mu * JxW;
+            // A varying density takes the form of Guermond & Quartapelle (2000), first
+            // order: the mass rho_m = (rho^n + rho^(n+1)) / 2 on u^(n+1) against rho^n
+            // on u^n, and the skew-symmetric convection rho_m/2 (u*.grad u . v -
+            // u*.grad v . u), so that a cell whose density grows does not gain kinetic
+            // energy from nowhere. rho_m in the convection is the density the fluxes
+            // of alpha_1 (Heun's two stages) carried: with cell densities and
+            // rho^(n+1) the jump of rho that the skew form holds on faces sits one
+            // cell ahead of the water and pushes the air there. With a continuous
+            // density the form's drag is limited and the step is BDF2, as above
+            // (doc/method.md).
+            const double mass =
+              variable_density ? 0.5 * (rho + values.previous_density[q]) : rho;
+            const Tensor<1, dim> transport  = mass * advecting[q];
+            const Tensor<1, dim> convection = transport * JxW;
+            // With the domain's share, a point where the form without drag would more
+            // than double its kinetic energy in the step, dt R > rho_m (air next to
+            // the surface), keeps the drag beyond that.
+            const double point_share =
+              drag_limit == DragLimit::domain && mass_residual[q] > 0
+                ? std::max(drag_share, 1 - mass * step_rate / mass_residual[q])
+                : drag_share;
+            const double time_and_drag =
+              balances_mass
+                ? values.previous_density[q] * mass_coefficient +
+                    0.5 * (point_share * std::max(mass_residual[q], 0.0) -
+                           transport_divergence[q])
+                : mass * mass_coefficient +
+                    (variable_density ? 0 : 0.5 * rho * advecting_divergence[q]);
+            const double reaction_density = time_and_drag + values.penalty[q];
+            const double reaction         = reaction_density * JxW;
+            // The grad-div penalty g(u, v) = gamma (div u, div v), gamma = c rho h^2
+            // a0/dt, as D(u^(n+1), v) - (D - g)(u^n, v) with the part that does not
+            // couple the components, D(u, v) = gamma dim sum_c (d_c u_c, d_c v_c):
+            // D - g >= 0 (Cauchy-Schwarz) keeps the lag stable.
+            const double gamma_density =
+              grad_div_coefficient * mass * mass_coefficient * h * h;
+            const double gamma = gamma_density * JxW;
+            if (without_matrix)
+              {
+                point_reaction[q]   = reaction_density;
+                point_viscosity[q]  = mu;
+                point_convection[q] = transport;
+                point_grad_div[q]   = gamma_density * dim;
+              }
+            else
+              {
+                // reaction phi_i phi_j + mu grad phi_i . grad phi_j (symmetric), and
+                // phi_i (c . grad phi_j), which enters as forward P_ij - backward P_ji.
                 for (unsigned int b = 0; b < n_base; ++b)
                   {
-                    phi[b]      = base_values.shape_value(b, q);
-                    grad_phi[b] = base_values.shape_grad(b, q);
-                  }
-              const double rho    = values.density[q];
-              const double JxW    = base_values.JxW(q);
-              const double mu     = values.viscosity[q] + rho * artificial_viscosity;
-              const double mu_JxW = mu * JxW;
-              // A varying density takes the form of Guermond & Quartapelle (2000), first
-              // order: the mass rho_m = (rho^n + rho^(n+1)) / 2 on u^(n+1) against rho^n
-              // on u^n, and the skew-symmetric convection rho_m/2 (u*.grad u . v -
-              // u*.grad v . u), so that a cell whose density grows does not gain kinetic
-              // energy from nowhere. rho_m in the convection is the density the fluxes
-              // of alpha_1 (Heun's two stages) carried: with cell densities and
-              // rho^(n+1) the jump of rho that the skew form holds on faces sits one
-              // cell ahead of the water and pushes the air there. With a continuous
-              // density the form's drag is limited and the step is BDF2, as above
-              // (doc/method.md).
-              const double mass =
-                variable_density ? 0.5 * (rho + values.previous_density[q]) : rho;
-              const Tensor<1, dim> transport  = mass * advecting[q];
-              const Tensor<1, dim> convection = transport * JxW;
-              // With the domain's share, a point where the form without drag would more
-              // than double its kinetic energy in the step, dt R > rho_m (air next to
-              // the surface), keeps the drag beyond that.
-              const double point_share =
-                drag_limit == DragLimit::domain && mass_residual[q] > 0
-                  ? std::max(drag_share, 1 - mass * step_rate / mass_residual[q])
-                  : drag_share;
-              const double time_and_drag =
-                balances_mass
-                  ? values.previous_density[q] * mass_coefficient +
-                      0.5 * (point_share * std::max(mass_residual[q], 0.0) -
-                             transport_divergence[q])
-                  : mass * mass_coefficient +
-                      (variable_density ? 0 : 0.5 * rho * advecting_divergence[q]);
-              const double reaction_density = time_and_drag + values.penalty[q];
-              const double reaction         = reaction_density * JxW;
-              // The grad-div penalty g(u, v) = gamma (div u, div v), gamma = c rho h^2
-              // a0/dt, as D(u^(n+1), v) - (D - g)(u^n, v) with the part that does not
-              // couple the components, D(u, v) = gamma dim sum_c (d_c u_c, d_c v_c):
-              // D - g >= 0 (Cauchy-Schwarz) keeps the lag stable.
-              const double gamma_density =
-                grad_div_coefficient * mass * mass_coefficient * h * h;
-              const double gamma = gamma_density * JxW;
-              if (without_matrix)
-                {
-                  point_reaction[q]   = reaction_density;
-                  point_viscosity[q]  = mu;
-                  point_convection[q] = transport;
-                  point_grad_div[q]   = gamma_density * dim;
-                }
-              else
-                {
-                  // reaction phi_i phi_j + mu grad phi_i . grad phi_j (symmetric), and
-                  // phi_i (c . grad phi_j), which enters as forward P_ij - backward P_ji.
-                  for (unsigned int b = 0; b < n_base; ++b)
-                    {
-                      advection[b] = convection * grad_phi[b];
-                      left[b]      = reaction * phi[b];
-                      right[b]     = phi[b];
-                      for (unsigned int d = 0; d < dim; ++d)
-                        {
-                          left[(1 + d) * n_base + b]  = mu_JxW * grad_phi[b][d];
-                          right[(1 + d) * n_base + b] = grad_phi[b][d];
-                        }
-                    }
-                  add_outer_products(n_base,
-                                     n_terms,
-                                     left.data(),
-                                     right.data(),
-                                     &symmetric_part(0, 0),
-                                     true);
-                  add_outer_products(n_base,
-                                     1,
-                                     phi.data(),
-                                     advection.data(),
-                                     &convective_part(0, 0),
-                                     false);
-                  if (grad_div)
-                    for (unsigned int c = 0; c < dim; ++c)
+                    advection[b] = convection * grad_phi[b];
+                    left[b]      = reaction * phi[b];
+                    right[b]     = phi[b];
+                    for (unsigned int d = 0; d < dim; ++d)
                       {
-                        for (unsigned int b = 0; b < n_base; ++b)
-                          penalty_left[b] = gamma * dim * grad_phi[b][c];
-                        add_outer_products(n_base,
-                                           1,
-                                           penalty_left.data(),
-                                           &right[(1 + c) * n_base],
-                                           &directional_penalty[c](0, 0),
-                                           true);
+                        left[(1 + d) * n_base + b]  = mu_JxW * grad_phi[b][d];
+                        right[(1 + d) * n_base + b] = grad_phi[b][d];
                       }
-                }
-
-              const double history_density =
-                variable_density ? values.previous_density[q] : rho;
-              const Tensor<1, dim> force = history_density * history[q] +
-                                           values.body_force[q] +
-                                           values.penalty[q] * values.penalty_velocity[q];
-              // Tested with grad v: the pressure predictor and, lagged, -(mu grad
-              // u^T, grad v) and (D - g)(u^n, v) per test component.
-              Tensor<2, dim> stress;
-              for (unsigned int c = 0; c < dim; ++c)
-                stress[c][c] = predictor[q];
-              if (lagged_coupling)
-                {
-                  const Tensor<2, dim> &gradient = now_gradient[q];
-                  if (full_stress)
-                    stress -= values.viscosity[q] * transpose(gradient);
-                  const double divergence = trace(gradient);
-                  for (unsigned int c = 0; c < dim; ++c)
-                    stress[c][c] += gamma_density * (dim * gradient[c][c] - divergence);
-                }
-              if (without_matrix)
-                {
-                  point_force[q]  = force;
-                  point_stress[q] = stress;
-                }
-              else
-                for (unsigned int b = 0; b < n_base; ++b)
-                  {
-                    const Tensor<1, dim> traction = stress * grad_phi[b];
-                    for (unsigned int c = 0; c < dim; ++c)
-                      local_rhs(dofs_of[b][c]) += (force[c] * phi[b] + traction[c]) * JxW;
                   }
-            }
-          if (!without_matrix)
-            for (unsigned int i = 0; i < n_base; ++i)
-              for (unsigned int j = 0; j < n_base; ++j)
-                scalar_matrix(i, j) = symmetric_part(std::min(i, j), std::max(i, j)) +
-                                      forward * convective_part(i, j) -
-                                      backward * convective_part(j, i);
-
-          // Weak walls (Nitsche): -(mu d_n u, v) - (mu d_n v, u) + (C k^2 mu / h) (u, v)
-          // on each component; the normal one is constrained to zero as well.
-          if (weak_walls)
-            for (const auto f : cell->face_indices())
-              if (cell->at_boundary(f) &&
-                  mesh.boundaries.at(cell->face(f)->boundary_id()).type ==
-                    BoundaryType::wall)
-                {
-                  wall_values.reinit(
-                    typename Triangulation<dim>::active_cell_iterator(cell), f);
-                  coefficients->evaluate(cell,
-                                         face_points[f],
-                                         wall_values.get_quadrature_points(),
-                                         time,
-                                         face_coefficients);
-                  const double normal_size = cell->extent_in_direction(
-                    GeometryInfo<dim>::unit_normal_direction[f]);
-                  const double degree = velocity_fe.degree;
-                  for (const unsigned int q : wall_values.quadrature_point_indices())
+                add_outer_products(n_base,
+                                   n_terms,
+                                   left.data(),
+                                   right.data(),
+                                   &symmetric_part(0, 0),
+                                   true);
+                add_outer_products(
+                  n_base, 1, phi.data(), advection.data(), &convective_part(0, 0), false);
+                if (grad_div)
+                  for (unsigned int c = 0; c < dim; ++c)
                     {
-                      // The fluid's viscosity only: the artificial one is there
-                      // to damp grid-scale noise in the volume, and at the wall it
-                      // would add its own wall drag (rho nu_E through the penalty)
-                      // and hold back a surge; its traction there is left free.
-                      const double mu  = face_coefficients.viscosity[q];
-                      const double JxW = wall_values.JxW(q);
-                      const double penalty =
-                        parameters.wall_penalty * degree * degree * mu / normal_size;
-                      const Tensor<1, dim> normal = wall_values.normal_vector(q);
                       for (unsigned int b = 0; b < n_base; ++b)
-                        {
-                          face_phi[b]          = wall_values.shape_value(b, q);
-                          normal_derivative[b] = wall_values.shape_grad(b, q) * normal;
-                        }
-                      if (without_matrix)
-                        {
-                          face_penalty[q]   = penalty;
-                          face_viscosity[q] = mu;
-                          for (unsigned int b = 0; b < n_base; ++b)
-                            base_diagonal[b] +=
-                              (penalty * face_phi[b] - 2 * mu * normal_derivative[b]) *
-                              face_phi[b] * JxW;
-                        }
-                      else
-                        for (unsigned int b = 0; b < n_base; ++b)
-                          for (unsigned int j = 0; j < n_base; ++j)
-                            scalar_matrix(b, j) +=
-                              (penalty * face_phi[b] * face_phi[j] -
-                               mu * (normal_derivative[j] * face_phi[b] +
-                                     normal_derivative[b] * face_phi[j])) *
-                              JxW;
+                        penalty_left[b] = gamma * dim * grad_phi[b][c];
+                      add_outer_products(n_base,
+                                         1,
+                                         penalty_left.data(),
+                                         &right[(1 + c) * n_base],
+                                         &directional_penalty[c](0, 0),
+                                         true);
                     }
-                  if (without_matrix)
-                    momentum_operator->set_face(
-                      cell, f, face_penalty.data(), face_viscosity.data());
-                }
+              }
 
-          // Open boundaries: the prescribed pressure as a normal traction, and the
-          // inflow part of the convective flux made dissipative (backflow stability).
+            const double history_density =
+              variable_density ? values.previous_density[q] : rho;
+            const Tensor<1, dim> force = history_density * history[q] +
+                                         values.body_force[q] +
+                                         values.penalty[q] * values.penalty_velocity[q];
+            // Tested with grad v: the pressure predictor and, lagged, -(mu grad
+            // u^T, grad v) and (D - g)(u^n, v) per test component.
+            Tensor<2, dim> stress;
+            for (unsigned int c = 0; c < dim; ++c)
+              stress[c][c] = predictor[q];
+            if (lagged_coupling)
+              {
+                const Tensor<2, dim> &gradient = now_gradient[q];
+                if (full_stress)
+                  stress -= values.viscosity[q] * transpose(gradient);
+                const double divergence = trace(gradient);
+                for (unsigned int c = 0; c < dim; ++c)
+                  stress[c][c] += gamma_density * (dim * gradient[c][c] - divergence);
+              }
+            if (without_matrix)
+              {
+                point_force[q]  = force;
+                point_stress[q] = stress;
+              }
+            else
+              for (unsigned int b = 0; b < n_base; ++b)
+                {
+                  const Tensor<1, dim> traction = stress * grad_phi[b];
+                  for (unsigned int c = 0; c < dim; ++c)
+                    local_rhs(dofs_of[b][c]) += (force[c] * phi[b] + traction[c]) * JxW;
+                }
+          }
+        if (!without_matrix)
+          for (unsigned int i = 0; i < n_base; ++i)
+            for (unsigned int j = 0; j < n_base; ++j)
+              scalar_matrix(i, j) = symmetric_part(std::min(i, j), std::max(i, j)) +
+                                    forward * convective_part(i, j) -
+                                    backward * convective_part(j, i);
+
+        // Weak walls (Nitsche): -(mu d_n u, v) - (mu d_n v, u) + (C k^2 mu / h) (u, v)
+        // on each component; the normal one is constrained to zero as well.
+        if (weak_walls)
           for (const auto f : cell->face_indices())
             if (cell->at_boundary(f) &&
                 mesh.boundaries.at(cell->face(f)->boundary_id()).type ==
-                  BoundaryType::open)
+                  BoundaryType::wall)
               {
-                const auto &condition = mesh.boundaries.at(cell->face(f)->boundary_id());
-                face_values.reinit(cell, f);
-                face_values[velocities].get_function_values(extrapolated_velocity_ghosted,
-                                                            face_advecting);
+                wall_values.reinit(
+                  typename Triangulation<dim>::active_cell_iterator(cell), f);
                 coefficients->evaluate(cell,
                                        face_points[f],
-                                       face_values.get_quadrature_points(),
+                                       wall_values.get_quadrature_points(),
                                        time,
                                        face_coefficients);
-                for (const unsigned int q : face_values.quadrature_point_indices())
+                const double normal_size =
+                  cell->extent_in_direction(GeometryInfo<dim>::unit_normal_direction[f]);
+                const double degree = velocity_fe.degree;
+                for (const unsigned int q : wall_values.quadrature_point_indices())
                   {
-                    const Tensor<1, dim> normal = face_values.normal_vector(q);
-                    const double         rho    = face_coefficients.density[q];
-                    const double         flux   = face_advecting[q] * normal;
-                    const double         inflow = std::max(0.0, -flux);
-                    const double         pressure =
-                      condition.total_pressure -
-                      (flux < 0 ? 0.5 * rho * face_advecting[q].norm_square() : 0.0);
-                    const double JxW = face_values.JxW(q);
-                    // The skew form's boundary term rho/2 (u*.n) adds to it.
-                    const double boundary_flux =
-                      variable_density ? 0.5 * rho * (inflow + flux) : 0.5 * rho * inflow;
-                    face_penalty[q]   = boundary_flux;
-                    face_viscosity[q] = 0;
+                    // The fluid's viscosity only: the artificial one is there
+                    // to damp grid-scale noise in the volume, and at the wall it
+                    // would add its own wall drag (rho nu_E through the penalty)
+                    // and hold back a surge; its traction there is left free.
+                    const double mu  = face_coefficients.viscosity[q];
+                    const double JxW = wall_values.JxW(q);
+                    const double penalty =
+                      parameters.wall_penalty * degree * degree * mu / normal_size;
+                    const Tensor<1, dim> normal = wall_values.normal_vector(q);
                     for (unsigned int b = 0; b < n_base; ++b)
                       {
-                        const double phi_b = face_values.shape_value(dofs_of[b][0], q);
-                        for (unsigned int c = 0; c < dim; ++c)
-                          local_rhs(dofs_of[b][c]) -= pressure * normal[c] * phi_b * JxW;
-                        if (without_matrix)
-                          base_diagonal[b] += boundary_flux * phi_b * phi_b * JxW;
-                        else
-                          for (unsigned int j = 0; j < n_base; ++j)
-                            scalar_matrix(b, j) +=
-                              boundary_flux * phi_b *
-                              face_values.shape_value(dofs_of[j][0], q) * JxW;
+                        face_phi[b]          = wall_values.shape_value(b, q);
+                        normal_derivative[b] = wall_values.shape_grad(b, q) * normal;
                       }
+                    if (without_matrix)
+                      {
+                        face_penalty[q]   = penalty;
+                        face_viscosity[q] = mu;
+                        for (unsigned int b = 0; b < n_base; ++b)
+                          base_diagonal[b] +=
+                            (penalty * face_phi[b] - 2 * mu * normal_derivative[b]) *
+                            face_phi[b] * JxW;
+                      }
+                    else
+                      for (unsigned int b = 0; b < n_base; ++b)
+                        for (unsigned int j = 0; j < n_base; ++j)
+                          scalar_matrix(b, j) +=
+                            (penalty * face_phi[b] * face_phi[j] -
+                             mu * (normal_derivative[j] * face_phi[b] +
+                                   normal_derivative[b] * face_phi[j])) *
+                            JxW;
                   }
                 if (without_matrix)
                   momentum_operator->set_face(
                     cell, f, face_penalty.data(), face_viscosity.data());
               }
 
-          cell->get_dof_indices(dof_indices);
-          if (without_matrix)
+        // Open boundaries: the prescribed pressure as a normal traction, and the
+        // inflow part of the convective flux made dissipative (backflow stability).
+        for (const auto f : cell->face_indices())
+          if (cell->at_boundary(f) &&
+              mesh.boundaries.at(cell->face(f)->boundary_id()).type == BoundaryType::open)
             {
-              momentum_operator->set_cell(cell,
-                                          point_reaction.data(),
-                                          point_viscosity.data(),
-                                          point_convection.data(),
-                                          point_grad_div.data());
-              for (unsigned int b = 0; b < n_base; ++b)
-                for (unsigned int c = 0; c < dim; ++c)
-                  local_diagonal(dofs_of[b][c]) = base_diagonal[b];
-              momentum_operator->add_cell_diagonal(cell, local_diagonal.data());
-              // The face terms are in local_rhs already.
-              momentum_operator->integrate(
-                cell, point_force.data(), point_stress.data(), volume_terms.data());
-              local_rhs += volume_terms;
-              velocity_constraints.distribute_local_to_global(
-                local_rhs, dof_indices, rhs_sum);
-              velocity_constraints.distribute_local_to_global(
-                local_diagonal, dof_indices, diagonal_sum);
-              continue;
+              const auto &condition = mesh.boundaries.at(cell->face(f)->boundary_id());
+              face_values.reinit(cell, f);
+              face_values[velocities].get_function_values(extrapolated_velocity_ghosted,
+                                                          face_advecting);
+              coefficients->evaluate(cell,
+                                     face_points[f],
+                                     face_values.get_quadrature_points(),
+                                     time,
+                                     face_coefficients);
+              for (const unsigned int q : face_values.quadrature_point_indices())
+                {
+                  const Tensor<1, dim> normal = face_values.normal_vector(q);
+                  const double         rho    = face_coefficients.density[q];
+                  const double         flux   = face_advecting[q] * normal;
+                  const double         inflow = std::max(0.0, -flux);
+                  const double         pressure =
+                    condition.total_pressure -
+                    (flux < 0 ? 0.5 * rho * face_advecting[q].norm_square() : 0.0);
+                  const double JxW = face_values.JxW(q);
+                  // The skew form's boundary term rho/2 (u*.n) adds to it.
+                  const double boundary_flux =
+                    variable_density ? 0.5 * rho * (inflow + flux) : 0.5 * rho * inflow;
+                  face_penalty[q]   = boundary_flux;
+                  face_viscosity[q] = 0;
+                  for (unsigned int b = 0; b < n_base; ++b)
+                    {
+                      const double phi_b = face_values.shape_value(dofs_of[b][0], q);
+                      for (unsigned int c = 0; c < dim; ++c)
+                        local_rhs(dofs_of[b][c]) -= pressure * normal[c] * phi_b * JxW;
+                      if (without_matrix)
+                        base_diagonal[b] += boundary_flux * phi_b * phi_b * JxW;
+                      else
+                        for (unsigned int j = 0; j < n_base; ++j)
+                          scalar_matrix(b, j) +=
+                            boundary_flux * phi_b *
+                            face_values.shape_value(dofs_of[j][0], q) * JxW;
+                    }
+                }
+              if (without_matrix)
+                momentum_operator->set_face(
+                  cell, f, face_penalty.data(), face_viscosity.data());
             }
 
-          local_matrix = 0;
-          for (unsigned int i = 0; i < n_base; ++i)
-            for (unsigned int j = 0; j < n_base; ++j)
+        cell->get_dof_indices(dof_indices);
+        if (without_matrix)
+          {
+            momentum_operator->set_cell(cell,
+                                        point_reaction.data(),
+                                        point_viscosity.data(),
+                                        point_convection.data(),
+                                        point_grad_div.data());
+            for (unsigned int b = 0; b < n_base; ++b)
               for (unsigned int c = 0; c < dim; ++c)
-                local_matrix(dofs_of[i][c], dofs_of[j][c]) =
-                  scalar_matrix(i, j) +
-                  (grad_div ? directional_penalty[c](std::min(i, j), std::max(i, j))
-                            : 0.0);
-          velocity_constraints.distribute_local_to_global(
-            local_matrix, local_rhs, dof_indices, momentum_matrix, rhs_sum);
-        }
+                local_diagonal(dofs_of[b][c]) = base_diagonal[b];
+            momentum_operator->add_cell_diagonal(cell, local_diagonal.data());
+            // The face terms are in local_rhs already.
+            momentum_operator->integrate(
+              cell, point_force.data(), point_stress.data(), volume_terms.data());
+            local_rhs += volume_terms;
+            velocity_constraints.distribute_local_to_global(
+              local_rhs, dof_indices, rhs_sum);
+            velocity_constraints.distribute_local_to_global(
+              local_diagonal, dof_indices, diagonal_sum);
+            continue;
+          }
+
+        local_matrix = 0;
+        for (unsigned int i = 0; i < n_base; ++i)
+          for (unsigned int j = 0; j < n_base; ++j)
+            for (unsigned int c = 0; c < dim; ++c)
+              local_matrix(dofs_of[i][c], dofs_of[j][c]) =
+                scalar_matrix(i, j) +
+                (grad_div ? directional_penalty[c](std::min(i, j), std::max(i, j)) : 0.0);
+        velocity_constraints.distribute_local_to_global(
+          local_matrix, local_rhs, dof_indices, momentum_matrix, rhs_sum);
+      }
     if (without_matrix)
       velocity_layout.finish_assembly(diagonal_sum, momentum_diagonal);
     else
@@ -1338,69 +1341,69 @@ namespace riprap {
     pressure_layout.make_relevant(rotational_sum);
     if (density_laplacian)
       density_laplace = 0;
-    for (const auto &cell : velocity_dofs.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          base_values.reinit(typename Triangulation<dim>::active_cell_iterator(cell));
-          typename DoFHandler<dim>::active_cell_iterator pressure_cell(
-            &triangulation, cell->level(), cell->index(), &pressure_dofs);
-          pressure_values.reinit(pressure_cell);
-          if (through_operator)
-            {
-              momentum_operator->evaluate(
-                cell, velocity_field, u.data(), gradient.data());
-              for (unsigned int q = 0; q < n_q; ++q)
-                divergence[q] = trace(gradient[q]);
-            }
-          else
-            {
-              fe_values.reinit(cell);
-              fe_values[velocities].get_function_values(velocity_ghosted, u);
-              fe_values[velocities].get_function_divergences(velocity_ghosted,
-                                                             divergence);
-            }
-          coefficients->evaluate(
-            cell, quadrature, base_values.get_quadrature_points(), current_time, values);
+    std::optional<typename MomentumOperator<dim>::Sweep> sweep;
+    if (through_operator)
+      sweep.emplace(*momentum_operator);
+    for (const auto &cell : owned_velocity_cells)
+      {
+        base_values.reinit(typename Triangulation<dim>::active_cell_iterator(cell));
+        typename DoFHandler<dim>::active_cell_iterator pressure_cell(
+          &triangulation, cell->level(), cell->index(), &pressure_dofs);
+        pressure_values.reinit(pressure_cell);
+        if (through_operator)
+          {
+            momentum_operator->evaluate(cell, velocity_field, u.data(), gradient.data());
+            for (unsigned int q = 0; q < n_q; ++q)
+              divergence[q] = trace(gradient[q]);
+          }
+        else
+          {
+            fe_values.reinit(cell);
+            fe_values[velocities].get_function_values(velocity_ghosted, u);
+            fe_values[velocities].get_function_divergences(velocity_ghosted, divergence);
+          }
+        coefficients->evaluate(
+          cell, quadrature, base_values.get_quadrature_points(), current_time, values);
 
-          local_divergence = 0;
-          local_rotational = 0;
-          local_laplace    = 0;
-          double max_speed = 0;
-          for (unsigned int q = 0; q < n_q; ++q)
-            {
-              const double JxW = base_values.JxW(q);
-              if (density_laplacian)
-                for (unsigned int i = 0; i < n_dofs; ++i)
-                  for (unsigned int j = 0; j < n_dofs; ++j)
-                    local_laplace(i, j) += chi / values.density[q] *
-                                           (pressure_values.shape_grad(i, q) *
-                                            pressure_values.shape_grad(j, q)) *
-                                           JxW;
-              energy += 0.5 * values.density[q] * u[q].norm_square() * JxW;
-              divergence_squared += divergence[q] * divergence[q] * JxW;
-              total_divergence += divergence[q] * JxW;
-              max_speed = std::max(max_speed, u[q].norm());
+        local_divergence = 0;
+        local_rotational = 0;
+        local_laplace    = 0;
+        double max_speed = 0;
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            const double JxW = base_values.JxW(q);
+            if (density_laplacian)
               for (unsigned int i = 0; i < n_dofs; ++i)
-                {
-                  const double q_i = pressure_values.shape_value(i, q) * JxW;
-                  local_divergence(i) += increment_coefficient * divergence[q] * q_i;
-                  local_rotational(i) += values.viscosity[q] * divergence[q] * q_i;
-                }
-            }
-          // Nodes of Q_k are about h/k apart: that spacing is what the flow crosses.
-          cfl_rate = std::max(
-            cfl_rate, max_speed * velocity_fe.degree / cell->minimum_vertex_distance());
-          largest_speed = std::max(largest_speed, max_speed);
+                for (unsigned int j = 0; j < n_dofs; ++j)
+                  local_laplace(i, j) += chi / values.density[q] *
+                                         (pressure_values.shape_grad(i, q) *
+                                          pressure_values.shape_grad(j, q)) *
+                                         JxW;
+            energy += 0.5 * values.density[q] * u[q].norm_square() * JxW;
+            divergence_squared += divergence[q] * divergence[q] * JxW;
+            total_divergence += divergence[q] * JxW;
+            max_speed = std::max(max_speed, u[q].norm());
+            for (unsigned int i = 0; i < n_dofs; ++i)
+              {
+                const double q_i = pressure_values.shape_value(i, q) * JxW;
+                local_divergence(i) += increment_coefficient * divergence[q] * q_i;
+                local_rotational(i) += values.viscosity[q] * divergence[q] * q_i;
+              }
+          }
+        // Nodes of Q_k are about h/k apart: that spacing is what the flow crosses.
+        cfl_rate = std::max(
+          cfl_rate, max_speed * velocity_fe.degree / cell->minimum_vertex_distance());
+        largest_speed = std::max(largest_speed, max_speed);
 
-          pressure_cell->get_dof_indices(dof_indices);
+        pressure_cell->get_dof_indices(dof_indices);
+        increment_constraints.distribute_local_to_global(
+          local_divergence, dof_indices, divergence_sum);
+        pressure_constraints.distribute_local_to_global(
+          local_rotational, dof_indices, rotational_sum);
+        if (density_laplacian)
           increment_constraints.distribute_local_to_global(
-            local_divergence, dof_indices, divergence_sum);
-          pressure_constraints.distribute_local_to_global(
-            local_rotational, dof_indices, rotational_sum);
-          if (density_laplacian)
-            increment_constraints.distribute_local_to_global(
-              local_laplace, dof_indices, density_laplace);
-        }
+            local_laplace, dof_indices, density_laplace);
+      }
     pressure_layout.finish_assembly(divergence_sum, divergence_rhs);
     pressure_layout.finish_assembly(rotational_sum, rotational_rhs);
     if (density_laplacian)

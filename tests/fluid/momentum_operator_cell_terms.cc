@@ -4,6 +4,7 @@
 // + g (d_c phi_i)^2 for component c, and the right-hand side sum_q (f . v_i + G :
 // grad v_i) JxW, for coefficients and fields that vary over the points.
 #include "../riprap_harness.h"
+#include "bent_box.h"
 
 #include <riprap/fluid/momentum_operator.h>
 
@@ -14,8 +15,6 @@
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q.h>
-#include <deal.II/grid/grid_generator.h>
-#include <deal.II/grid/grid_tools.h>
 
 #include <algorithm>
 #include <cmath>
@@ -28,20 +27,7 @@ int main(int argc, char **argv)
 {
   riprap_tests::Harness                   test(argc, argv);
   parallel::distributed::Triangulation<3> triangulation(MPI_COMM_WORLD);
-  GridGenerator::subdivided_hyper_rectangle(
-    triangulation, {2, 2, 1}, Point<3>(0, 0, 0), Point<3>(1, 1, 0.5));
-  triangulation.refine_global(1);
-  for (const auto &cell : triangulation.active_cell_iterators())
-    if (cell->is_locally_owned() && cell->center()[0] < 0.4)
-      cell->set_refine_flag();
-  triangulation.execute_coarsening_and_refinement();
-  GridTools::transform(
-    [](const Point<3> &p) {
-      return Point<3>(p[0] + 0.1 * std::sin(2 * p[1]),
-                      p[1] + 0.05 * p[0] * p[2],
-                      p[2] * (1 + 0.2 * p[0]));
-    },
-    triangulation);
+  riprap_tests::make_bent_box(triangulation, {2, 2, 1}, Point<3>(1, 1, 0.5));
 
   const FESystem<3> fe(FE_Q<3>(2), 3);
   DoFHandler<3>     dofs(triangulation);
@@ -78,12 +64,13 @@ int main(int argc, char **argv)
         values.reinit(cell);
         for (unsigned int q = 0; q < n_q; ++q)
           {
-            const Point<3> &x = values.quadrature_point(q);
-            reaction[q]       = 1 + x[0] * x[1];
-            viscosity[q]      = 0.1 + x[2];
-            grad_div[q]       = 0.3 + std::sin(x[0] + x[2]);
-            convection[q]     = Tensor<1, 3>({x[1], -x[0], 0.5 + x[2]});
-            force[q]          = Tensor<1, 3>({std::cos(x[0]), x[2], x[0] * x[1]});
+            const Point<3>                      &x = values.quadrature_point(q);
+            const riprap_tests::CellCoefficients coefficients(x);
+            reaction[q]   = coefficients.reaction;
+            viscosity[q]  = coefficients.viscosity;
+            grad_div[q]   = coefficients.grad_div;
+            convection[q] = coefficients.convection;
+            force[q]      = Tensor<1, 3>({std::cos(x[0]), x[2], x[0] * x[1]});
             for (unsigned int c = 0; c < 3; ++c)
               for (unsigned int d = 0; d < 3; ++d)
                 stress[q][c][d] = std::sin(c + 2 * d + x[c] - x[d] + x[0]);

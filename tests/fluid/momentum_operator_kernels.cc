@@ -4,6 +4,7 @@
 // the product, the values and gradients at the points, the cell right-hand side and
 // the diagonal agree to round-off. Without AVX2 both are the one-cell kernel.
 #include "../riprap_harness.h"
+#include "bent_box.h"
 
 #include <riprap/fluid/momentum_operator.h>
 
@@ -14,8 +15,6 @@
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q.h>
-#include <deal.II/grid/grid_generator.h>
-#include <deal.II/grid/grid_tools.h>
 #include <deal.II/numerics/vector_tools_boundary.h>
 
 #include <algorithm>
@@ -49,20 +48,7 @@ int main(int argc, char **argv)
   riprap_tests::Harness                   test(argc, argv);
   const MPI_Comm                          communicator = MPI_COMM_WORLD;
   parallel::distributed::Triangulation<3> triangulation(communicator);
-  GridGenerator::subdivided_hyper_rectangle(
-    triangulation, {3, 2, 2}, Point<3>(0, 0, 0), Point<3>(1.5, 1, 1), true);
-  triangulation.refine_global(1);
-  for (const auto &cell : triangulation.active_cell_iterators())
-    if (cell->is_locally_owned() && cell->center()[0] < 0.4)
-      cell->set_refine_flag();
-  triangulation.execute_coarsening_and_refinement();
-  GridTools::transform(
-    [](const Point<3> &p) {
-      return Point<3>(p[0] + 0.1 * std::sin(2 * p[1]),
-                      p[1] + 0.05 * p[0] * p[2],
-                      p[2] * (1 + 0.2 * p[0]));
-    },
-    triangulation);
+  riprap_tests::make_bent_box(triangulation, {3, 2, 2}, Point<3>(1.5, 1, 1));
 
   const FESystem<3> fe(FE_Q<3>(2), 3);
   DoFHandler<3>     dofs(triangulation);
@@ -98,11 +84,12 @@ int main(int argc, char **argv)
         values.reinit(cell);
         for (unsigned int q = 0; q < n_q; ++q)
           {
-            const Point<3> &x = values.quadrature_point(q);
-            reaction[q]       = 1 + x[0] * x[1];
-            viscosity[q]      = 0.1 + x[2];
-            grad_div[q]       = 0.3 + std::sin(x[0] + x[2]);
-            convection[q]     = Tensor<1, 3>({x[1], -x[0], 0.5 + x[2]});
+            const Point<3>                      &x = values.quadrature_point(q);
+            const riprap_tests::CellCoefficients coefficients(x);
+            reaction[q]   = coefficients.reaction;
+            viscosity[q]  = coefficients.viscosity;
+            grad_div[q]   = coefficients.grad_div;
+            convection[q] = coefficients.convection;
           }
         for (auto *op : {&wide, &narrow})
           op->set_cell(
@@ -144,31 +131,35 @@ int main(int argc, char **argv)
   std::vector<Tensor<2, 3>> wide_gradients(n_q), narrow_gradients(n_q);
   std::vector<double>       wide_local(n_dofs), narrow_local(n_dofs);
   Gap                       point_values, point_gradients, rhs, diagonal;
-  for (const auto &cell : dofs.active_cell_iterators())
-    if (cell->is_locally_owned())
-      {
-        wide.evaluate(cell, field, wide_values.data(), wide_gradients.data());
-        narrow.evaluate(cell, field, narrow_values.data(), narrow_gradients.data());
-        for (unsigned int q = 0; q < n_q; ++q)
-          for (unsigned int c = 0; c < 3; ++c)
-            {
-              point_values.add(narrow_values[q][c], wide_values[q][c]);
-              for (unsigned int d = 0; d < 3; ++d)
-                point_gradients.add(narrow_gradients[q][c][d], wide_gradients[q][c][d]);
-            }
-        wide.integrate(
-          cell, wide_values.data(), wide_gradients.data(), wide_local.data());
-        narrow.integrate(
-          cell, wide_values.data(), wide_gradients.data(), narrow_local.data());
-        for (unsigned int i = 0; i < n_dofs; ++i)
-          rhs.add(narrow_local[i], wide_local[i]);
-        std::fill(wide_local.begin(), wide_local.end(), 0.0);
-        std::fill(narrow_local.begin(), narrow_local.end(), 0.0);
-        wide.add_cell_diagonal(cell, wide_local.data());
-        narrow.add_cell_diagonal(cell, narrow_local.data());
-        for (unsigned int i = 0; i < n_dofs; ++i)
-          diagonal.add(narrow_local[i], wide_local[i]);
-      }
+  // The wide operator in a sweep of its batch order (each batch evaluated once per
+  // field, gradients added on the second call), the narrow one cell by cell.
+  const riprap::MomentumOperator<3>::Sweep sweep(wide);
+  unsigned int                             swept_cells = 0;
+  for (const auto &cell : wide.cells_in_batch_order())
+    {
+      ++swept_cells;
+      wide.evaluate(cell, field, wide_values.data(), nullptr);
+      wide.evaluate(cell, field, wide_values.data(), wide_gradients.data());
+      narrow.evaluate(cell, field, narrow_values.data(), narrow_gradients.data());
+      for (unsigned int q = 0; q < n_q; ++q)
+        for (unsigned int c = 0; c < 3; ++c)
+          {
+            point_values.add(narrow_values[q][c], wide_values[q][c]);
+            for (unsigned int d = 0; d < 3; ++d)
+              point_gradients.add(narrow_gradients[q][c][d], wide_gradients[q][c][d]);
+          }
+      wide.integrate(cell, wide_values.data(), wide_gradients.data(), wide_local.data());
+      narrow.integrate(
+        cell, wide_values.data(), wide_gradients.data(), narrow_local.data());
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        rhs.add(narrow_local[i], wide_local[i]);
+      std::fill(wide_local.begin(), wide_local.end(), 0.0);
+      std::fill(narrow_local.begin(), narrow_local.end(), 0.0);
+      wide.add_cell_diagonal(cell, wide_local.data());
+      narrow.add_cell_diagonal(cell, narrow_local.data());
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        diagonal.add(narrow_local[i], wide_local[i]);
+    }
 
   const double       product_gap  = product.relative(communicator);
   const double       values_gap   = point_values.relative(communicator);
@@ -192,6 +183,10 @@ int main(int argc, char **argv)
              wide.lanes_per_batch() == expected_lanes);
   test.check("the one-cell kernel takes one cell per batch",
              narrow.lanes_per_batch() == 1);
+  test.check("the batch order holds this rank's cells",
+             Utilities::MPI::min(
+               swept_cells == triangulation.n_locally_owned_active_cells() ? 1u : 0u,
+               communicator) == 1);
   test.check("the products agree to 1e-13", product_gap <= 1e-13);
   test.check("the values and gradients at the points agree to 1e-13",
              values_gap <= 1e-13 && gradient_gap <= 1e-13);

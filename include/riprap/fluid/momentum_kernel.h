@@ -12,6 +12,7 @@
 #include <deal.II/matrix_free/fe_evaluation.h>
 #include <deal.II/matrix_free/matrix_free.h>
 
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <utility>
@@ -56,8 +57,11 @@ namespace riprap {
                    const dealii::Tensor<2, dim> *gradients,
                    double                       *local) const override;
     void add_cell_diagonal(const cell_iterator &cell, double *local) const override;
-    const std::vector<unsigned int> &constrained_dofs() const override;
-    unsigned int                     lanes_per_batch() const override;
+    void begin_sweep() const override;
+    void end_sweep() const override;
+    const std::vector<cell_iterator> &cells_in_batch_order() const override;
+    const std::vector<unsigned int>  &constrained_dofs() const override;
+    unsigned int                      lanes_per_batch() const override;
 
   private:
     /// Cells and faces per batch: lane l of batch b holds its data at slot b * lanes + l.
@@ -98,6 +102,22 @@ namespace riprap {
     /// one-dimensional points q: entry i * n_points_1d + q.
     std::vector<double> squares_1d, products_1d, derivative_squares_1d;
     unsigned int        n_points_1d = 0;
+    /// This rank's cells, batch by batch.
+    std::vector<cell_iterator> batch_order;
+
+    /// A field's values (and gradients) at the points of one batch.
+    struct EvaluatedBatch
+    {
+      const Vector *field          = nullptr;
+      unsigned int  batch          = dealii::numbers::invalid_unsigned_int;
+      bool          with_gradients = false;
+      dealii::AlignedVector<dealii::Tensor<1, dim, Number>> values;
+      dealii::AlignedVector<dealii::Tensor<2, dim, Number>> gradients;
+    };
+    /// In a sweep (begin_sweep()), the batch each field was last evaluated on.
+    mutable std::vector<EvaluatedBatch> swept;
+    mutable bool                        sweeping = false;
+
     /// The cell evaluator of evaluate(), built once per reinit() rather than per cell.
     struct PointEvaluator;
     std::unique_ptr<PointEvaluator> point_evaluator;
@@ -123,6 +143,8 @@ namespace riprap {
     FEEvaluation<dim, fixed_degree, fixed_points_1d, dim, double, Number> phi;
     // Scratch of add_cell_diagonal(), kept from cell to cell.
     std::vector<double> weight, buffer, scalar, component;
+    // evaluate()'s results outside a sweep.
+    EvaluatedBatch scratch;
   };
 
   template <int dim, typename Number, int fixed_degree>
@@ -167,11 +189,16 @@ namespace riprap {
     n_face_points              = Utilities::pow(n_q_points_1d, dim - 1);
     const unsigned int n_cells = dofs.get_triangulation().n_active_cells();
     cell_slot.assign(n_cells, numbers::invalid_unsigned_int);
+    batch_order.clear();
+    swept.clear();
     for (unsigned int batch = 0; batch < data.n_cell_batches(); ++batch)
       for (unsigned int lane = 0; lane < data.n_active_entries_per_cell_batch(batch);
            ++lane)
-        cell_slot[data.get_cell_iterator(batch, lane)->active_cell_index()] =
-          batch * lanes + lane;
+        {
+          const cell_iterator cell             = data.get_cell_iterator(batch, lane);
+          cell_slot[cell->active_cell_index()] = batch * lanes + lane;
+          batch_order.push_back(cell);
+        }
     const std::size_t cell_entries = data.n_cell_batches() * n_cell_points;
     reaction.resize(cell_entries);
     viscosity.resize(cell_entries);
@@ -353,25 +380,65 @@ namespace riprap {
   {
     const unsigned int slot = cell_slot[cell->active_cell_index()];
     Assert(slot != numbers::invalid_unsigned_int, ExcInternalError());
-    auto &phi = point_evaluator->phi;
-    phi.reinit(slot / lanes);
-    phi.read_dof_values_plain(field);
-    phi.evaluate(gradients ? EvaluationFlags::values | EvaluationFlags::gradients
-                           : EvaluationFlags::values);
-    const unsigned int lane = slot % lanes;
-    for (unsigned int q = 0; q < n_cell_points; ++q)
+    const unsigned int batch = slot / lanes, lane = slot % lanes;
+    // In a sweep, the batch this field was last evaluated on; else the scratch entry.
+    EvaluatedBatch *entry = &point_evaluator->scratch;
+    if (sweeping)
       {
-        const Tensor<1, dim, Number> value = phi.get_value(q);
-        for (unsigned int c = 0; c < dim; ++c)
-          values[q][c] = value[c][lane];
-        if (gradients)
+        const auto known = std::find_if(swept.begin(), swept.end(), [&](const auto &e) {
+          return e.field == &field;
+        });
+        entry            = known != swept.end() ? &*known : &swept.emplace_back();
+        entry->field     = &field;
+      }
+    if (!sweeping || entry->batch != batch || (gradients && !entry->with_gradients))
+      {
+        auto &phi = point_evaluator->phi;
+        phi.reinit(batch);
+        phi.read_dof_values_plain(field);
+        phi.evaluate(gradients ? EvaluationFlags::values | EvaluationFlags::gradients
+                               : EvaluationFlags::values);
+        entry->batch          = batch;
+        entry->with_gradients = gradients != nullptr;
+        entry->values.resize(n_cell_points);
+        entry->gradients.resize(gradients ? n_cell_points : 0);
+        for (unsigned int q = 0; q < n_cell_points; ++q)
           {
-            const Tensor<2, dim, Number> gradient = phi.get_gradient(q);
-            for (unsigned int c = 0; c < dim; ++c)
-              for (unsigned int d = 0; d < dim; ++d)
-                gradients[q][c][d] = gradient[c][d][lane];
+            entry->values[q] = phi.get_value(q);
+            if (gradients)
+              entry->gradients[q] = phi.get_gradient(q);
           }
       }
+    for (unsigned int q = 0; q < n_cell_points; ++q)
+      {
+        for (unsigned int c = 0; c < dim; ++c)
+          values[q][c] = entry->values[q][c][lane];
+        if (gradients)
+          for (unsigned int c = 0; c < dim; ++c)
+            for (unsigned int d = 0; d < dim; ++d)
+              gradients[q][c][d] = entry->gradients[q][c][d][lane];
+      }
+  }
+
+  template <int dim, typename Number, int fixed_degree>
+  void MomentumKernel<dim, Number, fixed_degree>::begin_sweep() const
+  {
+    swept.clear();
+    sweeping = true;
+  }
+
+  template <int dim, typename Number, int fixed_degree>
+  void MomentumKernel<dim, Number, fixed_degree>::end_sweep() const
+  {
+    swept.clear();
+    sweeping = false;
+  }
+
+  template <int dim, typename Number, int fixed_degree>
+  const std::vector<typename MomentumKernel<dim, Number, fixed_degree>::cell_iterator>
+    &MomentumKernel<dim, Number, fixed_degree>::cells_in_batch_order() const
+  {
+    return batch_order;
   }
 
   template <int dim, typename Number, int fixed_degree>

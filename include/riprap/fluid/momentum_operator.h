@@ -13,9 +13,9 @@
 namespace riprap {
   /**
    * The momentum step's operator applied without a matrix, cell by cell with sum
-   * factorisation (deal.II's MatrixFree, four cells at a time where the CPU allows), on a
-   * vector Q_k space whose components it does not couple: (A u, v) = (r u, v) + (mu grad
-   * u, grad v) + f (c.grad u, v) - b (u, c.grad v)
+   * factorisation (deal.II's MatrixFree, four cells at a time where the CPU allows),
+   * on a vector Q_k space whose components it does not couple:
+   *   (A u, v) = (r u, v) + (mu grad u, grad v) + f (c.grad u, v) - b (u, c.grad v)
    *            + sum_i (g d_i u_i, d_i v_i)
    *            + on the boundary faces that carry terms:
    *              (p u, v) - (mu d_n u, v) - (mu d_n v, u),
@@ -104,6 +104,27 @@ namespace riprap {
     /// Local indices of the locally owned constrained DoFs.
     const std::vector<unsigned int> &constrained_dofs() const;
 
+    /// This rank's cells, in the order of the operator's batches of cells.
+    const std::vector<cell_iterator> &cells_in_batch_order() const;
+
+    /**
+     * While a Sweep lives, evaluate() computes each batch of cells once per field (a
+     * batch takes the time of one cell, four-wide): a loop over cells_in_batch_order()
+     * then evaluates every field once per batch. The fields must not change while it
+     * lives.
+     */
+    class Sweep
+    {
+    public:
+      explicit Sweep(const MomentumOperator &op);
+      ~Sweep();
+      Sweep(const Sweep &)            = delete;
+      Sweep &operator=(const Sweep &) = delete;
+
+    private:
+      const MomentumOperator &op;
+    };
+
     /// Cells per SIMD batch of the kernel in use: 4 where the CPU has AVX2 and FMA
     /// and the default degree is used, else 1 (Debian's deal.II is built without
     /// SIMD; riprap builds its own four-wide kernel for that case).
@@ -142,8 +163,11 @@ namespace riprap {
                              const dealii::Tensor<2, dim> *gradients,
                              double                       *local) const                                    = 0;
       virtual void add_cell_diagonal(const cell_iterator &cell, double *local) const = 0;
-      virtual const std::vector<unsigned int> &constrained_dofs() const              = 0;
-      virtual unsigned int                     lanes_per_batch() const               = 0;
+      virtual void begin_sweep() const                                               = 0;
+      virtual void end_sweep() const                                                 = 0;
+      virtual const std::vector<cell_iterator> &cells_in_batch_order() const         = 0;
+      virtual const std::vector<unsigned int>  &constrained_dofs() const             = 0;
+      virtual unsigned int                      lanes_per_batch() const              = 0;
     };
 
   private:

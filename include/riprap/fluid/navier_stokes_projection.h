@@ -202,8 +202,12 @@ namespace riprap {
     std::unique_ptr<dealii::TrilinosWrappers::PreconditionBase> momentum_preconditioner;
     /// In place of momentum_matrix where the preconditioner is matrix-free, with the
     /// matrix's diagonal (hanging nodes taken with their weight, not its square).
-    std::unique_ptr<MomentumOperator<dim>>               momentum_operator;
-    Vector                                               momentum_diagonal;
+    std::unique_ptr<MomentumOperator<dim>> momentum_operator;
+    Vector                                 momentum_diagonal;
+    /// This rank's velocity cells, in the momentum operator's batch order where there
+    /// is one (the assembly loops then evaluate each batch once).
+    std::vector<typename dealii::DoFHandler<dim>::active_cell_iterator>
+                                                         owned_velocity_cells;
     mutable std::map<dealii::types::boundary_id, Vector> boundary_markers;
     double grad_div_coefficient    = 0; ///< c of c rho h^2 (a0/dt) (div u, div v)
     double entropy_viscosity_limit = 0; ///< c_max of the entropy viscosity

@@ -1,0 +1,51 @@
+// The mesh and coefficients of the momentum operator's tests: a box refined once and
+// again where x < 0.4 (hanging nodes), then bent so that the Jacobian varies from
+// point to point; coefficients that vary over the points.
+#pragma once
+
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_tools.h>
+
+#include <cmath>
+#include <vector>
+
+namespace riprap_tests {
+  /// Boundary ids by face: 2d, 2d + 1 the low and high faces normal to direction d.
+  inline void make_bent_box(
+    dealii::parallel::distributed::Triangulation<3> &triangulation,
+    const std::vector<unsigned int>                 &repetitions,
+    const dealii::Point<3>                          &far_corner)
+  {
+    using namespace dealii;
+    GridGenerator::subdivided_hyper_rectangle(
+      triangulation, repetitions, Point<3>(0, 0, 0), far_corner, true);
+    triangulation.refine_global(1);
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned() && cell->center()[0] < 0.4)
+        cell->set_refine_flag();
+    triangulation.execute_coarsening_and_refinement();
+    GridTools::transform(
+      [](const Point<3> &p) {
+        return Point<3>(p[0] + 0.1 * std::sin(2 * p[1]),
+                        p[1] + 0.05 * p[0] * p[2],
+                        p[2] * (1 + 0.2 * p[0]));
+      },
+      triangulation);
+  }
+
+  /// The operator's coefficients at @p x.
+  struct CellCoefficients
+  {
+    explicit CellCoefficients(const dealii::Point<3> &x)
+        : reaction(1 + x[0] * x[1])
+        , viscosity(0.1 + x[2])
+        , grad_div(0.3 + std::sin(x[0] + x[2]))
+        , convection({x[1], -x[0], 0.5 + x[2]})
+    {}
+    double               reaction, viscosity, grad_div;
+    dealii::Tensor<1, 3> convection;
+  };
+} // namespace riprap_tests
