@@ -36,16 +36,24 @@ namespace riprap_tests {
       triangulation);
   }
 
-  /// The operator's coefficients at @p x.
+  /// The operator's coefficients at the points of a cell, varying over them.
   struct CellCoefficients
   {
-    explicit CellCoefficients(const dealii::Point<3> &x)
-        : reaction(1 + x[0] * x[1])
-        , viscosity(0.1 + x[2])
-        , grad_div(0.3 + std::sin(x[0] + x[2]))
-        , convection({x[1], -x[0], 0.5 + x[2]})
-    {}
-    double               reaction, viscosity, grad_div;
-    dealii::Tensor<1, 3> convection;
+    void at_points(const std::vector<dealii::Point<3>> &points)
+    {
+      reaction.clear();
+      viscosity.clear();
+      grad_div.clear();
+      convection.clear();
+      for (const auto &x : points)
+        {
+          reaction.push_back(1 + x[0] * x[1]);
+          viscosity.push_back(0.1 + x[2]);
+          grad_div.push_back(0.3 + std::sin(x[0] + x[2]));
+          convection.push_back(dealii::Tensor<1, 3>({x[1], -x[0], 0.5 + x[2]}));
+        }
+    }
+    std::vector<double>               reaction, viscosity, grad_div;
+    std::vector<dealii::Tensor<1, 3>> convection;
   };
 } // namespace riprap_tests

@@ -44,33 +44,30 @@ int main(int argc, char **argv)
   momentum.reinit(mapping, dofs, constraints, 3, {});
   momentum.set_convection_split(forward);
 
-  const QGauss<3>           quadrature(3);
-  const unsigned int        n_q = quadrature.size();
-  FEValues<3>               values(mapping,
+  const QGauss<3>                quadrature(3);
+  const unsigned int             n_q = quadrature.size();
+  FEValues<3>                    values(mapping,
                      fe,
                      quadrature,
                      update_values | update_gradients | update_JxW_values |
                        update_quadrature_points);
-  std::vector<double>       reaction(n_q), viscosity(n_q), grad_div(n_q);
-  std::vector<Tensor<1, 3>> convection(n_q), force(n_q);
-  std::vector<Tensor<2, 3>> stress(n_q);
-  const unsigned int        n_dofs = fe.n_dofs_per_cell();
-  std::vector<double>       diagonal(n_dofs), rhs(n_dofs);
+  riprap_tests::CellCoefficients coefficients;
+  std::vector<Tensor<1, 3>>      force(n_q);
+  std::vector<Tensor<2, 3>>      stress(n_q);
+  const unsigned int             n_dofs = fe.n_dofs_per_cell();
+  std::vector<double>            diagonal(n_dofs), rhs(n_dofs);
 
   double diagonal_gap = 0, diagonal_size = 0, rhs_gap = 0, rhs_size = 0;
   for (const auto &cell : dofs.active_cell_iterators())
     if (cell->is_locally_owned())
       {
         values.reinit(cell);
+        coefficients.at_points(values.get_quadrature_points());
+        const auto &[reaction, viscosity, grad_div, convection] = coefficients;
         for (unsigned int q = 0; q < n_q; ++q)
           {
-            const Point<3>                      &x = values.quadrature_point(q);
-            const riprap_tests::CellCoefficients coefficients(x);
-            reaction[q]   = coefficients.reaction;
-            viscosity[q]  = coefficients.viscosity;
-            grad_div[q]   = coefficients.grad_div;
-            convection[q] = coefficients.convection;
-            force[q]      = Tensor<1, 3>({std::cos(x[0]), x[2], x[0] * x[1]});
+            const Point<3> &x = values.quadrature_point(q);
+            force[q]          = Tensor<1, 3>({std::cos(x[0]), x[2], x[0] * x[1]});
             for (unsigned int c = 0; c < 3; ++c)
               for (unsigned int d = 0; d < 3; ++d)
                 stress[q][c][d] = std::sin(c + 2 * d + x[c] - x[d] + x[0]);

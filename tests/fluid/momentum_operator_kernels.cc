@@ -70,30 +70,24 @@ int main(int argc, char **argv)
       op->set_convection_split(0.8);
     }
 
-  const QGauss<3>     quadrature(3);
-  const QGauss<2>     face_quadrature(3);
-  const unsigned int  n_q = quadrature.size();
-  FEValues<3>         values(mapping, fe, quadrature, update_quadrature_points);
-  FEFaceValues<3>     face_values(mapping, fe, face_quadrature, update_quadrature_points);
-  std::vector<double> reaction(n_q), viscosity(n_q), grad_div(n_q);
+  const QGauss<3>    quadrature(3);
+  const QGauss<2>    face_quadrature(3);
+  const unsigned int n_q = quadrature.size();
+  FEValues<3>        values(mapping, fe, quadrature, update_quadrature_points);
+  FEFaceValues<3>    face_values(mapping, fe, face_quadrature, update_quadrature_points);
+  riprap_tests::CellCoefficients coefficients;
   std::vector<double> penalty(face_quadrature.size()), face_mu(face_quadrature.size());
-  std::vector<Tensor<1, 3>> convection(n_q);
   for (const auto &cell : dofs.active_cell_iterators())
     if (cell->is_locally_owned())
       {
         values.reinit(cell);
-        for (unsigned int q = 0; q < n_q; ++q)
-          {
-            const Point<3>                      &x = values.quadrature_point(q);
-            const riprap_tests::CellCoefficients coefficients(x);
-            reaction[q]   = coefficients.reaction;
-            viscosity[q]  = coefficients.viscosity;
-            grad_div[q]   = coefficients.grad_div;
-            convection[q] = coefficients.convection;
-          }
+        coefficients.at_points(values.get_quadrature_points());
         for (auto *op : {&wide, &narrow})
-          op->set_cell(
-            cell, reaction.data(), viscosity.data(), convection.data(), grad_div.data());
+          op->set_cell(cell,
+                       coefficients.reaction.data(),
+                       coefficients.viscosity.data(),
+                       coefficients.convection.data(),
+                       coefficients.grad_div.data());
         for (const unsigned int face : cell->face_indices())
           if (cell->at_boundary(face) && face_ids.count(cell->face(face)->boundary_id()))
             {
