@@ -14,6 +14,7 @@
 #undef DEAL_II_VECTORIZATION_WIDTH_IN_BITS
 #define DEAL_II_VECTORIZATION_WIDTH_IN_BITS 256
 #include <deal.II/base/numbers.h>
+// The face evaluators for the degrees up to the kernel's (simd_kernel_degree).
 #define FE_EVAL_FACTORY_DEGREE_MAX 2
 
 #include <deal.II/matrix_free/dof_info.templates.h>
@@ -31,6 +32,8 @@
 
 static_assert(dealii::VectorizedArray<double>::size() == 4,
               "this file must be built with AVX2");
+static_assert(riprap::simd_kernel_degree <= FE_EVAL_FACTORY_DEGREE_MAX,
+              "the face evaluators must cover the kernel's degree");
 
 namespace riprap {
   using Wide = VectorizedArray<double, 4>;
@@ -38,7 +41,7 @@ namespace riprap {
   template <int dim>
   std::unique_ptr<typename MomentumOperator<dim>::Kernel> make_avx2_momentum_kernel()
   {
-    return std::make_unique<MomentumKernel<dim, Wide, 2>>();
+    return std::make_unique<MomentumKernel<dim, Wide, simd_kernel_degree>>();
   }
 
   template std::unique_ptr<MomentumOperator<2>::Kernel> make_avx2_momentum_kernel<2>();

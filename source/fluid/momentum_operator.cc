@@ -11,6 +11,19 @@ namespace riprap {
       return false;
 #endif
     }
+
+    /// The four-wide kernel where @p simd (only where simd_kernel_runs_here()), else
+    /// the one-cell kernel.
+    template <int dim>
+    std::unique_ptr<typename MomentumOperator<dim>::Kernel> make_kernel(const bool simd)
+    {
+#ifdef RIPRAP_WITH_AVX2_KERNEL
+      if (simd)
+        return make_avx2_momentum_kernel<dim>();
+#endif
+      (void)simd;
+      return std::make_unique<MomentumKernel<dim, VectorizedArray<double, 1>, -1>>();
+    }
   } // namespace
 
   template <int dim>
@@ -28,21 +41,12 @@ namespace riprap {
                                      const unsigned int                  n_q_points_1d,
                                      const std::set<types::boundary_id> &ids)
   {
-    // The four-wide kernel is built for the default degree only: the library's
-    // evaluators for other degrees exist for one double.
-    const bool simd = allow_simd && dofs.get_fe().degree == 2 && n_q_points_1d == 3 &&
-                      simd_kernel_runs_here();
-    if (!kernel || simd != simd_kernel)
-      {
-#ifdef RIPRAP_WITH_AVX2_KERNEL
-        kernel =
-          simd ? make_avx2_momentum_kernel<dim>()
-               : std::make_unique<MomentumKernel<dim, VectorizedArray<double, 1>, -1>>();
-#else
-        kernel = std::make_unique<MomentumKernel<dim, VectorizedArray<double, 1>, -1>>();
-#endif
-        simd_kernel = simd;
-      }
+    // The four-wide kernel is built for one degree only: the library's evaluators for
+    // the others exist for one double.
+    const bool simd = allow_simd && dofs.get_fe().degree == simd_kernel_degree &&
+                      n_q_points_1d == simd_kernel_degree + 1 && simd_kernel_runs_here();
+    if (!kernel || simd != (kernel->lanes_per_batch() > 1))
+      kernel = make_kernel<dim>(simd);
     kernel->reinit(mapping, dofs, constraints, n_q_points_1d, ids);
   }
 

@@ -123,8 +123,12 @@ namespace riprap {
     std::unique_ptr<PointEvaluator> point_evaluator;
   };
 
-  /// The kernel four doubles wide for the default degree (momentum_kernel_avx2.cc);
-  /// for CPUs with AVX2 and FMA.
+  /// The velocity degree of the four-wide kernel (the default), with degree + 1
+  /// points per direction.
+  constexpr int simd_kernel_degree = 2;
+
+  /// The kernel four doubles wide, for simd_kernel_degree only
+  /// (momentum_kernel_avx2.cc); for CPUs with AVX2 and FMA.
   template <int dim>
   std::unique_ptr<typename MomentumOperator<dim>::Kernel> make_avx2_momentum_kernel();
 

@@ -172,9 +172,7 @@ namespace riprap {
 
   private:
     /// Whether reinit() may choose the four-wide kernel.
-    const bool allow_simd;
-    /// Whether the kernel is the four-wide one.
-    bool                    simd_kernel = false;
+    const bool              allow_simd;
     std::unique_ptr<Kernel> kernel;
   };
 } // namespace riprap
