@@ -502,11 +502,8 @@ namespace riprap {
     StepStatistics statistics;
 
     // BDF coefficients a0 u^(n+1) + a1 u^n + a2 u^(n-1) for a step ratio omega.
-    double a0 = 1, a1 = -1, a2 = 0, extrapolation = 0;
-    // The energy-consistent mass term that a density with jumps on the faces takes is
-    // first order (assemble_momentum()).
-    const bool second_order =
-      coefficients->uniform_density() || coefficients->continuous_density();
+    double     a0 = 1, a1 = -1, a2 = 0, extrapolation = 0;
+    const bool second_order = coefficients->uniform_density() || momentum_balances_mass();
     if (steps_taken > 0 && second_order)
       {
         const double omega = dt / previous_dt;
@@ -700,7 +697,7 @@ namespace riprap {
     const double forward = variable_density ? 0.5 : 1, backward = 1 - forward;
     // With a continuous density the mass balance at the points decides the drag of the
     // energy-consistent form (below).
-    const bool balances_mass = variable_density && coefficients->continuous_density();
+    const bool      balances_mass = momentum_balances_mass();
     const DragLimit drag_limit =
       balances_mass ? coefficients->drag_limit() : DragLimit::none;
     double                              domain_growth = 0, domain_decay = 0;

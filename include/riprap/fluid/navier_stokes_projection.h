@@ -153,6 +153,14 @@ namespace riprap {
       return momentum_preconditioner_kind ==
              FluidParameters::MomentumPreconditioner::matrix_free;
     }
+    /// Whether the momentum step balances the mass at the points (a density that
+    /// varies, continuously): its energy-consistent form is then BDF2, as the step of
+    /// a uniform density; the form for a density with jumps on the faces is first
+    /// order (assemble_momentum()).
+    bool momentum_balances_mass() const
+    {
+      return !coefficients->uniform_density() && coefficients->continuous_density();
+    }
     /// Divergence terms for the pressure step and the diagnostics of the new velocity;
     /// with @p with_poisson_operator also the variable-density Poisson operator.
     void assemble_divergence(double increment_coefficient,
