@@ -1,15 +1,23 @@
-// The mesh and coefficients of the momentum operator's tests: a box refined once and
-// again where x < 0.4 (hanging nodes), then bent so that the Jacobian varies from
-// point to point; coefficients that vary over the points.
+// The mesh, velocity space and coefficients of the momentum operator's tests: a box
+// refined once and again where x < 0.4 (hanging nodes), then bent so that the
+// Jacobian varies from point to point; coefficients that vary over the points.
 #pragma once
 
+#include <deal.II/base/function.h>
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 #include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_system.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/numerics/vector_tools_boundary.h>
 
 #include <cmath>
+#include <set>
 #include <vector>
 
 namespace riprap_tests {
@@ -35,6 +43,31 @@ namespace riprap_tests {
       },
       triangulation);
   }
+
+  /// The Q2 velocity on a mesh, with its hanging-node constraints and zero values on
+  /// the boundary ids @p zero_ids.
+  struct BentBoxVelocity
+  {
+    BentBoxVelocity(const dealii::Triangulation<3>             &triangulation,
+                    const std::set<dealii::types::boundary_id> &zero_ids = {})
+        : fe(dealii::FE_Q<3>(2), 3)
+        , dofs(triangulation)
+    {
+      using namespace dealii;
+      dofs.distribute_dofs(fe);
+      IndexSet relevant;
+      DoFTools::extract_locally_relevant_dofs(dofs, relevant);
+      constraints.reinit(relevant);
+      DoFTools::make_hanging_node_constraints(dofs, constraints);
+      for (const auto id : zero_ids)
+        VectorTools::interpolate_boundary_values(
+          dofs, id, Functions::ZeroFunction<3>(3), constraints);
+      constraints.close();
+    }
+    dealii::FESystem<3>               fe;
+    dealii::DoFHandler<3>             dofs;
+    dealii::AffineConstraints<double> constraints;
+  };
 
   /// The operator's coefficients at the points of a cell, varying over them.
   struct CellCoefficients

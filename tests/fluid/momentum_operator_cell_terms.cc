@@ -10,9 +10,6 @@
 
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/distributed/tria.h>
-#include <deal.II/dofs/dof_tools.h>
-#include <deal.II/fe/fe_q.h>
-#include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q.h>
 
@@ -29,14 +26,8 @@ int main(int argc, char **argv)
   parallel::distributed::Triangulation<3> triangulation(MPI_COMM_WORLD);
   riprap_tests::make_bent_box(triangulation, {2, 2, 1}, Point<3>(1, 1, 0.5));
 
-  const FESystem<3> fe(FE_Q<3>(2), 3);
-  DoFHandler<3>     dofs(triangulation);
-  dofs.distribute_dofs(fe);
-  IndexSet relevant;
-  DoFTools::extract_locally_relevant_dofs(dofs, relevant);
-  AffineConstraints<double> constraints(relevant);
-  DoFTools::make_hanging_node_constraints(dofs, constraints);
-  constraints.close();
+  riprap_tests::BentBoxVelocity velocity(triangulation);
+  const auto &[fe, dofs, constraints] = velocity;
 
   const MappingQ<3>           mapping(1);
   riprap::MomentumOperator<3> momentum;

@@ -10,12 +10,8 @@
 
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/distributed/tria.h>
-#include <deal.II/dofs/dof_tools.h>
-#include <deal.II/fe/fe_q.h>
-#include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q.h>
-#include <deal.II/numerics/vector_tools_boundary.h>
 
 #include <algorithm>
 #include <cmath>
@@ -50,16 +46,8 @@ int main(int argc, char **argv)
   parallel::distributed::Triangulation<3> triangulation(communicator);
   riprap_tests::make_bent_box(triangulation, {3, 2, 2}, Point<3>(1.5, 1, 1));
 
-  const FESystem<3> fe(FE_Q<3>(2), 3);
-  DoFHandler<3>     dofs(triangulation);
-  dofs.distribute_dofs(fe);
-  IndexSet relevant;
-  DoFTools::extract_locally_relevant_dofs(dofs, relevant);
-  AffineConstraints<double> constraints(relevant);
-  DoFTools::make_hanging_node_constraints(dofs, constraints);
-  VectorTools::interpolate_boundary_values(
-    dofs, 0, Functions::ZeroFunction<3>(3), constraints);
-  constraints.close();
+  riprap_tests::BentBoxVelocity velocity(triangulation, {0});
+  const auto &[fe, dofs, constraints] = velocity;
 
   const MappingQ<3>                  mapping(1);
   const std::set<types::boundary_id> face_ids{5};
