@@ -37,7 +37,15 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
 else()
   list(REMOVE_ITEM RIPRAP_SOURCES ${RIPRAP_AVX2_KERNEL})
 endif()
-add_library(riprap_lib SHARED ${RIPRAP_SOURCES})
+# The version that run summaries report: `git describe` at each build.
+set(RIPRAP_VERSION_SOURCE ${CMAKE_BINARY_DIR}/generated/version.cc)
+set(RIPRAP_WRITE_VERSION ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+  -DOUTPUT=${RIPRAP_VERSION_SOURCE} -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake)
+execute_process(COMMAND ${RIPRAP_WRITE_VERSION})
+add_custom_target(riprap_version COMMAND ${RIPRAP_WRITE_VERSION}
+  BYPRODUCTS ${RIPRAP_VERSION_SOURCE})
+add_library(riprap_lib SHARED ${RIPRAP_SOURCES} ${RIPRAP_VERSION_SOURCE})
+add_dependencies(riprap_lib riprap_version)
 set_target_properties(riprap_lib PROPERTIES OUTPUT_NAME riprap)
 target_include_directories(riprap_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(riprap_lib Eigen3::Eigen)
@@ -56,6 +64,10 @@ if(RIPRAP_WITH_AVX2_KERNEL)
   set_source_files_properties(source/fluid/momentum_operator.cc PROPERTIES
     COMPILE_DEFINITIONS RIPRAP_WITH_AVX2_KERNEL)
 endif()
+
+# `riprap study` draws its plot with scripts/plot_study.
+set_source_files_properties(source/study/study.cc PROPERTIES
+  COMPILE_DEFINITIONS RIPRAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 add_executable(riprap source/main.cc)
 target_link_libraries(riprap riprap_lib)

@@ -1,10 +1,12 @@
 #include <riprap/scene/scene.h>
+#include <riprap/study/study.h>
 
 #include <deal.II/base/mpi.h>
 
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
 
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -12,7 +14,11 @@ namespace {
   void print_usage()
   {
     std::cout
-      << "usage: riprap SCENE.prm             run the scene\n"
+      << "usage: riprap SCENE.prm [--set 'SUBSECTION/KEY = VALUE']...\n"
+         "                                    run the scene, each --set replacing a\n"
+         "                                    value of the file\n"
+         "       riprap study STUDY.prm            run the scene of a study file over\n"
+         "                                    its sweeps: study.csv, study.png\n"
          "       riprap --print-parameters [prm|json|markdown]\n"
          "                                    print every parameter with its default,\n"
          "                                    pattern and documentation\n";
@@ -71,8 +77,14 @@ namespace {
 
 int main(int argc, char **argv)
 {
+  const std::vector<std::string> arguments(argv + 1, argv + argc);
+  // A study starts its runs as processes of their own (with mpirun for several
+  // ranks), so it must not be an MPI process itself.
+  if (arguments.size() == 2 && arguments[0] == "study")
+    return riprap::run_study_file(arguments[1],
+                                  std::filesystem::canonical("/proc/self/exe").string());
+
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  const std::vector<std::string>           arguments(argv + 1, argv + argc);
 
   if (arguments.empty() || arguments[0] == "--help" || arguments[0] == "-h")
     {
@@ -97,14 +109,18 @@ int main(int argc, char **argv)
         }
       return 0;
     }
-  if (arguments.size() != 1)
-    {
-      print_usage();
-      return 1;
-    }
+  std::vector<std::string> overrides;
+  for (unsigned int i = 1; i < arguments.size(); i += 2)
+    if (arguments[i] != "--set" || i + 1 == arguments.size())
+      {
+        print_usage();
+        return 1;
+      }
+    else
+      overrides.push_back(arguments[i + 1]);
   try
     {
-      return riprap::run_scene_file(arguments[0], MPI_COMM_WORLD);
+      return riprap::run_scene_file(arguments[0], overrides, MPI_COMM_WORLD);
     }
   catch (const std::exception &error)
     {

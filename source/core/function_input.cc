@@ -88,7 +88,7 @@ namespace riprap {
                                    const unsigned int   dim)
   {
     const std::string text =
-      file.line_of(key_path) > 0 ? value : (dim == 2 ? "0; 0" : "0; 0; 0");
+      file.is_set(key_path) ? value : (dim == 2 ? "0; 0" : "0; 0; 0");
     check_function(file, key_path, text, dim, dim);
     return text;
   }

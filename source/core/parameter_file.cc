@@ -63,11 +63,18 @@ namespace riprap {
       , message(message)
   {}
 
+  namespace {
+    // Where an override's value comes from, in messages.
+    const std::string override_origin = "--set on the command line";
+  } // namespace
+
   ParameterFile::ParameterFile(
     const std::string &file_name,
     const std::function<void(dealii::ParameterHandler &, const std::set<std::string> &)>
-      &declare)
+                                   &declare,
+    const std::vector<std::string> &overrides)
       : name(file_name)
+      , override_texts(overrides)
   {
     std::ifstream in(file_name);
     if (!in)
@@ -122,6 +129,22 @@ namespace riprap {
         }
     }
 
+    for (const auto &text : override_texts)
+      {
+        const auto equals = text.find('=');
+        if (equals == std::string::npos)
+          throw InputError(override_origin,
+                           0,
+                           "",
+                           "'" + text + "' is not of the form 'subsection/key = value'");
+        const std::string key = normalise_blanks(text.substr(0, equals));
+        override_keys.push_back(key);
+        // An override may name a per-name subsection the file does not open.
+        for (auto slash = key.find('/'); slash != std::string::npos;
+             slash      = key.find('/', slash + 1))
+          opened_subsections.insert(key.substr(0, slash));
+      }
+
     declare(prm, opened_subsections);
 
     std::istringstream in(text);
@@ -147,6 +170,44 @@ namespace riprap {
         throw InputError(
           name, line, key == key_at_line.end() ? "" : key->second, trim(message));
       }
+    apply_overrides();
+  }
+
+  void ParameterFile::apply_overrides()
+  {
+    for (unsigned int i = 0; i < override_keys.size(); ++i)
+      {
+        const std::string &key   = override_keys[i];
+        const std::string  value = trim(
+          override_texts[i].substr(override_texts[i].find('=') + 1));
+        const auto  last_slash = key.rfind('/');
+        const auto &path =
+          last_slash == std::string::npos ? std::string() : key.substr(0, last_slash);
+        const ScopedSubsection section(prm, path);
+        try
+          {
+            prm.set(last_slash == std::string::npos ? key : key.substr(last_slash + 1),
+                    value);
+          }
+        catch (const dealii::ExceptionBase &)
+          {
+            // deal.II's text names neither the origin nor the full path.
+            const bool known = [&]() {
+              try
+                {
+                  prm.get(key.substr(last_slash + 1));
+                  return true;
+                }
+              catch (const dealii::ExceptionBase &)
+                {
+                  return false;
+                }
+            }();
+            fail(key,
+                 known ? "the value '" + value + "' does not match the key's pattern"
+                       : "there is no such key");
+          }
+      }
   }
 
   dealii::ParameterHandler &ParameterFile::handler() const
@@ -165,8 +226,23 @@ namespace riprap {
     return entry == key_lines.end() ? 0 : entry->second;
   }
 
+  bool ParameterFile::is_set(const std::string &key_path) const
+  {
+    return key_lines.count(key_path) > 0 ||
+           std::find(override_keys.begin(), override_keys.end(), key_path) !=
+             override_keys.end();
+  }
+
+  const std::vector<std::string> &ParameterFile::overrides() const
+  {
+    return override_texts;
+  }
+
   void ParameterFile::fail(const std::string &key_path, const std::string &message) const
   {
+    if (std::find(override_keys.begin(), override_keys.end(), key_path) !=
+        override_keys.end())
+      throw InputError(override_origin, 0, key_path, message);
     throw InputError(name, line_of(key_path), key_path, message);
   }
 

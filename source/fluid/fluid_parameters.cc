@@ -135,7 +135,7 @@ namespace riprap {
       file.fail("fluid/viscosity", "the viscosity must be positive");
 
     gravity = parse_numbers(prm.get("gravity"));
-    if (file.line_of("fluid/gravity") == 0)
+    if (!file.is_set("fluid/gravity"))
       gravity.assign(dim, 0.0);
     if (gravity.size() != dim)
       file.fail("fluid/gravity", "needs " + std::to_string(dim) + " components");

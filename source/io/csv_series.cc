@@ -73,6 +73,11 @@ namespace riprap {
     return rows;
   }
 
+  bool CsvSeries::has_column(const std::string &name) const
+  {
+    return std::find(columns.begin(), columns.end(), name) != columns.end();
+  }
+
   const std::vector<double> &CsvSeries::column(const std::string &name) const
   {
     const auto position = std::find(columns.begin(), columns.end(), name);

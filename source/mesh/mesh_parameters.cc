@@ -111,7 +111,7 @@ namespace riprap {
       {
         // The declared defaults are written for 2D; a file that sets neither key gets
         // the unit box of its own dimension.
-        const bool three_d_default = dim == 3 && file.line_of("mesh/box") == 0;
+        const bool three_d_default = dim == 3 && !file.is_set("mesh/box");
         const auto corners =
           split_list(three_d_default ? "0, 0, 0 : 1, 1, 1" : prm.get("box"), ':');
         try
@@ -135,7 +135,7 @@ namespace riprap {
 
         repetitions.clear();
         const bool default_repetitions =
-          dim == 3 && file.line_of("mesh/repetitions") == 0;
+          dim == 3 && !file.is_set("mesh/repetitions");
         for (const auto &count :
              split_list(default_repetitions ? "1, 1, 1" : prm.get("repetitions"), ','))
           repetitions.push_back(std::stoul(count));

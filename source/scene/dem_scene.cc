@@ -47,6 +47,7 @@ namespace riprap {
       : file(file)
       , communicator(communicator)
       , pcout(std::cout, dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
+      , summary(file)
   {
     dealii::ParameterHandler &prm = file.handler();
     if (prm.get_integer("dimension") != 3)
@@ -123,7 +124,7 @@ namespace riprap {
     if (pile_bins > 0)
       for (const std::string column : {"pile_height", "pile_slope_deg", "pile_porosity"})
         csv_columns.push_back(column);
-    checks.parse_parameters(file, csv_columns);
+    quantities.parse_parameters(file, csv_columns);
 
     pcout << "riprap: scene " << file.file_name() << "\n"
           << "  modules: DEM (" << system->clumps().size() << " clumps, "
@@ -249,6 +250,41 @@ namespace riprap {
 
   int DemScene::run()
   {
+    try
+      {
+        return run_steps();
+      }
+    catch (const std::exception &error)
+      {
+        // Not collective: the other ranks may not have failed at the same place.
+        write_summary("failed", error.what(), {}, false);
+        throw;
+      }
+  }
+
+  void DemScene::write_summary(const std::string                 &status,
+                               const std::string                 &message,
+                               const std::vector<QuantityResult> &results,
+                               const bool                         collective) const
+  {
+    RunOutcome outcome;
+    outcome.status     = status;
+    outcome.message    = message;
+    outcome.steps      = steps;
+    outcome.series     = series.get();
+    outcome.quantities = results;
+    if (system)
+      {
+        const auto &spent = system->timings();
+        outcome.sections  = {{"DEM: neighbour search", spent.search},
+                             {"DEM: contacts", spent.contacts},
+                             {"DEM: integration", spent.integration}};
+      }
+    summary.write(outcome, control.output_directory, communicator, collective);
+  }
+
+  int DemScene::run_steps()
+  {
     if (dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
       std::filesystem::create_directories(control.output_directory);
     MPI_Barrier(communicator);
@@ -316,11 +352,14 @@ namespace riprap {
       {
         pcout << "  stopped (signal or 'interrupt after steps') at t = " << system->time()
               << "; resume with 'set resume = true'\n";
+        write_summary("stopped", "", {}, true);
         return 3;
       }
+    const auto         results = quantities.evaluate(*series);
     std::ostringstream verdicts;
-    const int          exit_code = checks.evaluate(*series, verdicts);
+    const int          exit_code = QuantitiesOfInterest::report(results, verdicts);
     pcout << verdicts.str();
+    write_summary(exit_code == 0 ? "finished" : "outside tolerance", "", results, true);
     return exit_code;
   }
 
@@ -346,6 +385,7 @@ namespace riprap {
     values["next output time"] = exact_text(next_output_time);
     values["next csv time"]    = exact_text(next_csv_time);
     values["csv rows"]         = exact_text(series->n_rows());
+    values["wall time"]        = exact_text(summary.wall_time());
     values["clump records"]    = output_records_text(clump_output->records());
     values["sphere records"]   = output_records_text(sphere_output->records());
     store.commit(steps, values);
@@ -377,6 +417,9 @@ namespace riprap {
     steps            = std::stoul(values.at("step"));
     next_output_time = std::stod(values.at("next output time"));
     next_csv_time    = std::stod(values.at("next csv time"));
+    // Checkpoints of earlier versions did not count the wall time.
+    if (values.count("wall time") > 0)
+      summary.add_earlier_wall_time(std::stod(values.at("wall time")));
     clump_output->restore_records(output_records_from_text(values.at("clump records")));
     sphere_output->restore_records(output_records_from_text(values.at("sphere records")));
     series = std::make_unique<CsvSeries>(control.output_directory + "/time_series.csv",

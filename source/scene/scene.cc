@@ -115,14 +115,15 @@ namespace riprap {
     AdaptiveRefinement<2>::declare_parameters(prm);
     FluidParameters::declare_parameters(prm);
     PhaseParameters::declare_parameters(prm);
-    RunChecks::declare_parameters(prm);
+    QuantitiesOfInterest::declare_parameters(prm, opened);
     dem::ParticleParameters::declare_parameters(prm, opened);
     DemScene::declare_parameters(prm);
   }
 
-  ParameterFile read_scene_file(const std::string &file_name)
+  ParameterFile read_scene_file(const std::string              &file_name,
+                                const std::vector<std::string> &overrides)
   {
-    return ParameterFile(file_name, declare_scene_parameters);
+    return ParameterFile(file_name, declare_scene_parameters, overrides);
   }
 
   ParameterFile read_scene_text(const std::string &name, const std::string &text)
@@ -140,6 +141,7 @@ namespace riprap {
       : file(file)
       , communicator(communicator)
       , pcout(std::cout, Utilities::MPI::this_mpi_process(communicator) == 0)
+      , summary(file)
       , triangulation(communicator,
                       typename Triangulation<dim>::MeshSmoothing(
                         Triangulation<dim>::smoothing_on_refinement |
@@ -173,7 +175,7 @@ namespace riprap {
       {
         phase_parameters.parse_parameters(file, dim);
         for (const char *key : {"fluid/density", "fluid/viscosity"})
-          if (file.line_of(key) != 0)
+          if (file.is_set(key))
             file.fail(key,
                       "a two-phase scene takes density and viscosity from 'water' and "
                       "'air' in subsection phases");
@@ -292,7 +294,7 @@ namespace riprap {
         csv_columns.push_back("velocity_error");
         csv_columns.push_back("pressure_error");
       }
-    checks.parse_parameters(file, csv_columns);
+    quantities.parse_parameters(file, csv_columns);
   }
 
   template <int dim>
@@ -400,6 +402,9 @@ namespace riprap {
     time_control.restore(
       number("time"), static_cast<unsigned int>(number("step")), number("previous step"));
     next_output_time = number("next output time");
+    // Checkpoints of earlier versions did not count the wall time.
+    if (values.count("wall time") > 0)
+      summary.add_earlier_wall_time(number("wall time"));
 
     field_output->restore_records(output_records_from_text(values.at("output records")));
 
@@ -433,6 +438,7 @@ namespace riprap {
     values["previous step"]    = exact_text(time_control.previous_step());
     values["next output time"] = exact_text(next_output_time);
     values["csv rows"]         = exact_text(series->n_rows());
+    values["wall time"]        = exact_text(summary.wall_time());
     if (phase)
       {
         values["water inflow"]         = exact_text(phase->diagnostics().water_inflow);
@@ -563,6 +569,38 @@ namespace riprap {
   template <int dim>
   int Scene<dim>::run()
   {
+    try
+      {
+        return run_steps();
+      }
+    catch (const std::exception &error)
+      {
+        // Not collective: the other ranks may not have failed at the same place.
+        write_summary("failed", error.what(), {}, false);
+        throw;
+      }
+  }
+
+  template <int dim>
+  void Scene<dim>::write_summary(const std::string                 &status,
+                                 const std::string                 &message,
+                                 const std::vector<QuantityResult> &results,
+                                 const bool                         collective)
+  {
+    RunOutcome outcome;
+    outcome.status     = status;
+    outcome.message    = message;
+    outcome.steps      = time_control.step_number();
+    outcome.series     = series.get();
+    outcome.quantities = results;
+    if (timer)
+      outcome.sections = timer->get_summary_data(TimerOutput::total_wall_time);
+    summary.write(outcome, control.output_directory, communicator, collective);
+  }
+
+  template <int dim>
+  int Scene<dim>::run_steps()
+  {
     setup();
     pcout << "  mesh: " << triangulation.n_global_active_cells() << " cells, "
           << flow->n_dofs() << " DoFs, mapping degree " << mapping->get_degree() << "\n";
@@ -627,10 +665,15 @@ namespace riprap {
       pcout << "  steady state reached at t = " << time_control.current_time() << "\n";
     timer->print_wall_time_statistics(communicator);
     if (stopped)
-      return 3;
+      {
+        write_summary("stopped", "", {}, true);
+        return 3;
+      }
+    const auto         results = quantities.evaluate(*series);
     std::ostringstream verdicts;
-    const int          exit_code = checks.evaluate(*series, verdicts);
+    const int          exit_code = QuantitiesOfInterest::report(results, verdicts);
     pcout << verdicts.str();
+    write_summary(exit_code == 0 ? "finished" : "outside tolerance", "", results, true);
     return exit_code;
   }
 
@@ -658,12 +701,14 @@ namespace riprap {
     return time_control;
   }
 
-  int run_scene_file(const std::string &file_name, const MPI_Comm communicator)
+  int run_scene_file(const std::string              &file_name,
+                     const std::vector<std::string> &overrides,
+                     const MPI_Comm                  communicator)
   {
     install_stop_handlers();
     try
       {
-        const ParameterFile file = read_scene_file(file_name);
+        const ParameterFile file = read_scene_file(file_name, overrides);
         if (is_particle_only_scene(file))
           {
             DemScene scene(file, communicator);

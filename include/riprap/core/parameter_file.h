@@ -27,11 +27,14 @@ namespace riprap {
     /**
      * Read @p file_name. @p declare is called first with the subsection names that the
      * file opens (so that per-id subsections such as `boundary 3` can be declared for
-     * exactly the ids the file uses). Throws InputError on any problem.
+     * exactly the ids the file uses). Then each of @p overrides, "path/key = value"
+     * (the command line's `--set`), replaces the file's value. Throws InputError on
+     * any problem.
      */
     ParameterFile(const std::string                                        &file_name,
                   const std::function<void(dealii::ParameterHandler &,
-                                           const std::set<std::string> &)> &declare);
+                                           const std::set<std::string> &)> &declare,
+                  const std::vector<std::string> &overrides = {});
 
     /// Parse from a string instead of a file; @p name is used in messages.
     ParameterFile(const std::string                                        &name,
@@ -48,6 +51,12 @@ namespace riprap {
     /// Line of `set <key>` for a full key path, 0 when the file does not set it.
     unsigned int line_of(const std::string &key_path) const;
 
+    /// Whether the file or an override sets the key (else its default holds).
+    bool is_set(const std::string &key_path) const;
+
+    /// The overrides as given, "path/key = value".
+    const std::vector<std::string> &overrides() const;
+
     /// Throw an InputError about @p key_path (a full path).
     [[noreturn]] void fail(const std::string &key_path, const std::string &message) const;
 
@@ -58,11 +67,15 @@ namespace riprap {
     void parse(const std::string                                        &text,
                const std::function<void(dealii::ParameterHandler &,
                                         const std::set<std::string> &)> &declare);
+    void apply_overrides();
 
     std::string                         name;
     mutable dealii::ParameterHandler    prm;
     std::map<std::string, unsigned int> key_lines;
     std::set<std::string>               opened_subsections;
+    std::vector<std::string>            override_texts;
+    /// Full key path of each override, in the order given.
+    std::vector<std::string> override_keys;
   };
 
   /**

@@ -25,6 +25,8 @@ namespace riprap {
 
     unsigned int n_rows() const;
 
+    bool has_column(const std::string &name) const;
+
     /// The values of one column over all rows written so far by this run and kept.
     const std::vector<double> &column(const std::string &name) const;
 

@@ -5,8 +5,9 @@
 #include <riprap/dem/particle_system.h>
 #include <riprap/io/csv_series.h>
 #include <riprap/io/point_output.h>
-#include <riprap/scene/run_checks.h>
+#include <riprap/scene/quantities_of_interest.h>
 #include <riprap/scene/run_control.h>
+#include <riprap/scene/run_summary.h>
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/timer.h>
@@ -29,13 +30,19 @@ namespace riprap {
     /// Read and check all parameters, build the particles; no computation yet.
     DemScene(const ParameterFile &file, MPI_Comm communicator);
 
-    /// Run to the end time; the exit code: 0, 2 if a check failed, 3 if stopped.
+    /// Run to the end time and write the run's summary; the exit code: 0, 2 if a
+    /// quantity of interest or a check is outside its tolerance, 3 if stopped.
     int run();
 
     const dem::ParticleSystem &particles() const;
     const CsvSeries           &time_series() const;
 
   private:
+    int  run_steps();
+    void write_summary(const std::string                 &status,
+                       const std::string                 &message,
+                       const std::vector<QuantityResult> &results,
+                       bool                               collective) const;
     void add_csv_row(double wall_per_step);
     void write_checkpoint();
     void restart();
@@ -45,11 +52,12 @@ namespace riprap {
     const ParameterFile                 &file;
     MPI_Comm                             communicator;
     dealii::ConditionalOStream           pcout;
+    RunSummary                           summary;
     dem::ParticleParameters              parameters;
     std::unique_ptr<dem::ParticleSystem> system;
     std::unique_ptr<CsvSeries>           series;
     std::unique_ptr<PointOutput>         clump_output, sphere_output;
-    RunChecks                            checks;
+    QuantitiesOfInterest                 quantities;
     RunControl                           control;
     std::vector<std::string>             csv_columns;
     dealii::Timer                        wall_clock;

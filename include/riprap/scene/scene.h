@@ -8,8 +8,9 @@
 #include <riprap/io/field_output.h>
 #include <riprap/mesh/adaptive_refinement.h>
 #include <riprap/mesh/mesh_parameters.h>
-#include <riprap/scene/run_checks.h>
+#include <riprap/scene/quantities_of_interest.h>
 #include <riprap/scene/run_control.h>
+#include <riprap/scene/run_summary.h>
 #include <riprap/two_phase/phase_field.h>
 
 #include <deal.II/base/conditional_ostream.h>
@@ -28,8 +29,10 @@ namespace riprap {
   void declare_scene_parameters(dealii::ParameterHandler    &prm,
                                 const std::set<std::string> &opened);
 
-  /// Read a parameter file with all of riprap's parameters declared.
-  ParameterFile read_scene_file(const std::string &file_name);
+  /// Read a parameter file with all of riprap's parameters declared, then apply
+  /// @p overrides ("path/key = value").
+  ParameterFile read_scene_file(const std::string              &file_name,
+                                const std::vector<std::string> &overrides = {});
   ParameterFile read_scene_text(const std::string &name, const std::string &text);
 
   /// The `dimension` of a scene file.
@@ -46,8 +49,9 @@ namespace riprap {
     /// Read and check all parameters and build the mesh; no computation yet.
     Scene(const ParameterFile &file, MPI_Comm communicator);
 
-    /// Run to the end time (or the steady state); the exit code: 0, 2 if a check
-    /// failed, 3 if stopped by a signal (a checkpoint was written).
+    /// Run to the end time (or the steady state) and write the run's summary; the
+    /// exit code: 0, 2 if a quantity of interest or a check is outside its tolerance,
+    /// 3 if stopped by a signal (a checkpoint was written).
     int run();
 
     const NavierStokesProjection<dim> &fluid() const;
@@ -57,6 +61,11 @@ namespace riprap {
     const TimeControl     &time() const;
 
   private:
+    int  run_steps();
+    void write_summary(const std::string &status,
+                       const std::string &message,
+                       const std::vector<QuantityResult> &results,
+                       bool                               collective);
     void parse_parameters(const ParameterFile &file);
     void setup();
     void restart();
@@ -71,6 +80,7 @@ namespace riprap {
     const ParameterFile                              &file;
     MPI_Comm                                          communicator;
     dealii::ConditionalOStream                        pcout;
+    RunSummary                                        summary;
     std::unique_ptr<dealii::TimerOutput>              timer;
     dealii::parallel::distributed::Triangulation<dim> triangulation;
     std::unique_ptr<dealii::MappingQ<dim>>            mapping;
@@ -95,7 +105,7 @@ namespace riprap {
     double                                  force_scale = 1;
     std::vector<std::pair<dealii::Point<dim>, dealii::Point<dim>>> pressure_pairs;
     std::unique_ptr<dealii::FunctionParser<dim>> exact_velocity, exact_pressure;
-    RunChecks                                    checks;
+    QuantitiesOfInterest                         quantities;
     std::vector<std::string>                     csv_columns;
 
     dealii::Timer wall_clock;
@@ -103,7 +113,9 @@ namespace riprap {
     double        run_start_time = 0;
   };
 
-  /// The executable's work: read @p file_name, run the scene it describes, print a
-  /// message and return 1 on bad input.
-  int run_scene_file(const std::string &file_name, MPI_Comm communicator);
+  /// The executable's work: read @p file_name with @p overrides, run the scene it
+  /// describes, print a message and return 1 on bad input.
+  int run_scene_file(const std::string              &file_name,
+                     const std::vector<std::string> &overrides,
+                     MPI_Comm                        communicator);
 } // namespace riprap
