@@ -189,23 +189,13 @@ namespace riprap {
             prm.set(last_slash == std::string::npos ? key : key.substr(last_slash + 1),
                     value);
           }
+        catch (const dealii::ParameterHandler::ExcEntryUndeclared &)
+          {
+            fail(key, "there is no such key");
+          }
         catch (const dealii::ExceptionBase &)
           {
-            // deal.II's text names neither the origin nor the full path.
-            const bool known = [&]() {
-              try
-                {
-                  prm.get(key.substr(last_slash + 1));
-                  return true;
-                }
-              catch (const dealii::ExceptionBase &)
-                {
-                  return false;
-                }
-            }();
-            fail(key,
-                 known ? "the value '" + value + "' does not match the key's pattern"
-                       : "there is no such key");
+            fail(key, "the value '" + value + "' does not match the key's pattern");
           }
       }
   }

@@ -1,5 +1,6 @@
 #include <riprap/scene/quantities_of_interest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -18,6 +19,19 @@ namespace riprap {
         if (path.rfind(prefix, 0) == 0 &&
             path.find('/', prefix.size()) == std::string::npos)
           names.push_back(path.substr(prefix.size()));
+      return names;
+    }
+
+    // Those names in the order of the file's lines.
+    std::vector<std::string> quantity_names(const ParameterFile &file)
+    {
+      auto       names = quantity_names(file.subsections());
+      const auto line  = [&](const std::string &name) {
+        return file.line_of(section + "/" + quantity_label + name + "/value");
+      };
+      std::stable_sort(names.begin(), names.end(), [&](const auto &a, const auto &b) {
+        return line(a) < line(b);
+      });
       return names;
     }
 
@@ -109,7 +123,7 @@ namespace riprap {
   {
     auto &prm = file.handler();
     definitions.clear();
-    for (const auto &name : quantity_names(file.subsections()))
+    for (const auto &name : quantity_names(file))
       {
         const std::string path = section + "/" + quantity_label + name;
         ScopedSubsection  quantity(prm, path);

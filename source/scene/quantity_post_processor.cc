@@ -93,8 +93,13 @@ namespace riprap {
                                   "[<option> <number>]...'");
     const auto entry = registry().find(name);
     if (entry == registry().end())
-      throw std::invalid_argument("there is no post-processor '" + name +
-                                  "'; there are: " + documentation());
+      {
+        std::string names;
+        for (const auto &known : registry())
+          names += (names.empty() ? "" : ", ") + known.first;
+        throw std::invalid_argument("there is no post-processor '" + name +
+                                    "' (there are " + names + ")");
+      }
     if (std::find(columns.begin(), columns.end(), arguments.column) == columns.end())
       throw std::invalid_argument("there is no CSV column " + arguments.column);
 

@@ -1,3 +1,4 @@
+#include <riprap/core/parameter_file.h>
 #include <riprap/scene/quantity_post_processor.h>
 
 #include <algorithm>
@@ -35,7 +36,7 @@ namespace riprap {
         const double mean = sum / count;
         if (high - low > arguments.option("tolerance") * std::abs(mean))
           throw QuantityUndefined(column() + " is not steady: it varies by " +
-                                  std::to_string((high - low) / std::abs(mean)) +
+                                  format_number((high - low) / std::abs(mean)) +
                                   " of its mean over the last span");
         return mean;
       }

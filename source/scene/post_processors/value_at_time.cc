@@ -1,3 +1,4 @@
+#include <riprap/core/parameter_file.h>
 #include <riprap/scene/quantity_post_processor.h>
 
 #include <algorithm>
@@ -17,7 +18,7 @@ namespace riprap {
         const double time = arguments.option("time");
         if (time < rows.times.front() || time > rows.times.back())
           throw QuantityUndefined("the run's rows of " + column() + " do not reach t = " +
-                                  std::to_string(time));
+                                  format_number(time));
         const auto after =
           std::lower_bound(rows.times.begin(), rows.times.end(), time) - rows.times.begin();
         if (rows.times[after] == time)
