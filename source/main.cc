@@ -38,7 +38,7 @@ namespace {
     std::vector<std::pair<std::string, const boost::property_tree::ptree *>> entries,
       subsections;
     for (const auto &[name, child] : section)
-      (child.count("value") ? entries : subsections).emplace_back(name, &child);
+      (child.count("default_value") ? entries : subsections).emplace_back(name, &child);
     if (!entries.empty())
       {
         std::cout << "\n## " << (path.empty() ? "(top level)" : path) << "\n\n"

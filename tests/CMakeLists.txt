@@ -58,6 +58,18 @@ add_test(NAME core/diverged_run
           ${CMAKE_SOURCE_DIR}/parameter_files/dam_break_2d.prm)
 set_tests_properties(core/diverged_run PROPERTIES LABELS quick ENVIRONMENT "${RIPRAP_TEST_ENV}")
 
+# summary.json against the run it summarises; quantities outside their tolerance.
+add_test(NAME study/run_summary
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study/check_run_summary.py $<TARGET_FILE:riprap>
+          ${CMAKE_CURRENT_SOURCE_DIR}/scenes/dam_break_band.prm)
+set_tests_properties(study/run_summary PROPERTIES LABELS quick ENVIRONMENT "${RIPRAP_TEST_ENV}")
+
+# `riprap study`: the table with failed runs in it, orders, a resumed study.
+add_test(NAME study/study
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study/check_study.py $<TARGET_FILE:riprap>
+          ${CMAKE_SOURCE_DIR}/parameter_files/studies/cylinder_2d1.prm)
+set_tests_properties(study/study PROPERTIES LABELS quick ENVIRONMENT "${RIPRAP_TEST_ENV}")
+
 # Whole scenes whose end-of-run checks assert published or exact values.
 file(GLOB scene_files ${CMAKE_CURRENT_SOURCE_DIR}/scenes/*.prm)
 foreach(scene ${scene_files})

@@ -4,6 +4,7 @@
 #include <riprap/io/json_text.h>
 #include <riprap/scene/run_summary.h>
 
+#include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/base/utilities.h>
@@ -68,6 +69,21 @@ namespace riprap {
       return json_object(members, 4);
     }
   } // namespace
+
+  std::string failure_reason(const std::exception &error)
+  {
+    const auto *deal_ii = dynamic_cast<const dealii::ExceptionBase *>(&error);
+    if (deal_ii == nullptr)
+      return error.what();
+    std::ostringstream info;
+    deal_ii->print_info(info);
+    // One line: deal.II wraps its messages.
+    std::string reason, word;
+    std::istringstream words(info.str());
+    while (words >> word)
+      reason += (reason.empty() ? "" : " ") + word;
+    return reason;
+  }
 
   RunSummary::RunSummary(const ParameterFile &file)
       : file(file)

@@ -576,7 +576,7 @@ namespace riprap {
     catch (const std::exception &error)
       {
         // Not collective: the other ranks may not have failed at the same place.
-        write_summary("failed", error.what(), {}, false);
+        write_summary("failed", failure_reason(error), {}, false);
         throw;
       }
   }

@@ -191,6 +191,7 @@ namespace riprap {
         const std::string parameter = prm.get("parameter");
         const auto        values    = split_list(prm.get("values"), ',');
         const auto        variants  = split_list(prm.get("variants"), '|');
+        sweep.placeholder = parameter.empty() && variants.empty();
         if (values.empty() == variants.empty())
           file.fail(path + "/values", "a sweep needs values or variants, not both");
         if (!variants.empty() && !parameter.empty())
@@ -257,7 +258,7 @@ namespace riprap {
               }
       }
     for (const auto &sweep : sweeps)
-      if (sweep.settings[0].empty() && referenced.count(sweep.name) == 0)
+      if (sweep.placeholder && referenced.count(sweep.name) == 0)
         file.fail(sweep_label + sweep.name + "/parameter",
                   "values without a parameter must be used as {" + sweep.name +
                     "} in another sweep's variants");

@@ -30,6 +30,10 @@ namespace riprap {
     std::vector<QuantityResult>   quantities;
   };
 
+  /// The message of @p error without deal.II's frame (file, line, stack trace): the
+  /// reason a run failed, for its summary.
+  std::string failure_reason(const std::exception &error);
+
   /**
    * summary.json in a run's output folder: the scene file and its SHA-256, the
    * overrides, riprap's version, the date, ranks and threads, final time, steps,

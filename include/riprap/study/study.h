@@ -42,6 +42,8 @@ namespace riprap {
       /// The `--set` texts of each label, `{<sweep>}` not yet replaced.
       std::vector<std::vector<std::string>> settings;
       bool                                  refinement = false;
+      /// Values without a parameter: they serve only as `{<sweep>}` in variants.
+      bool placeholder = false;
     };
 
     struct Quantity
