@@ -177,9 +177,9 @@ namespace riprap {
   {
     for (unsigned int i = 0; i < override_keys.size(); ++i)
       {
-        const std::string &key   = override_keys[i];
-        const std::string  value = trim(
-          override_texts[i].substr(override_texts[i].find('=') + 1));
+        const std::string &key = override_keys[i];
+        const std::string  value =
+          trim(override_texts[i].substr(override_texts[i].find('=') + 1));
         const auto  last_slash = key.rfind('/');
         const auto &path =
           last_slash == std::string::npos ? std::string() : key.substr(0, last_slash);

@@ -72,7 +72,8 @@ namespace riprap {
     return bracketed(elements, '{', '}', indent);
   }
 
-  std::string json_array(const std::vector<std::string> &elements, const unsigned int indent)
+  std::string json_array(const std::vector<std::string> &elements,
+                         const unsigned int              indent)
   {
     return bracketed(elements, '[', ']', indent);
   }

@@ -134,8 +134,7 @@ namespace riprap {
                       "the first corner must be below the second on every axis");
 
         repetitions.clear();
-        const bool default_repetitions =
-          dim == 3 && !file.is_set("mesh/repetitions");
+        const bool default_repetitions = dim == 3 && !file.is_set("mesh/repetitions");
         for (const auto &count :
              split_list(default_repetitions ? "1, 1, 1" : prm.get("repetitions"), ','))
           repetitions.push_back(std::stoul(count));

@@ -145,8 +145,8 @@ namespace riprap {
           optional_number(file, path + "/reference", prm.get("reference"));
         const auto tolerance =
           optional_number(file, path + "/tolerance", prm.get("tolerance"));
-        const auto relative =
-          optional_number(file, path + "/relative tolerance", prm.get("relative tolerance"));
+        const auto relative = optional_number(
+          file, path + "/relative tolerance", prm.get("relative tolerance"));
         if (tolerance && relative)
           file.fail(path + "/relative tolerance",
                     "give the tolerance or the relative tolerance, not both");
@@ -201,7 +201,8 @@ namespace riprap {
       }
   }
 
-  std::vector<QuantityResult> QuantitiesOfInterest::evaluate(const CsvSeries &series) const
+  std::vector<QuantityResult> QuantitiesOfInterest::evaluate(
+    const CsvSeries &series) const
   {
     std::vector<QuantityResult> results;
     for (const auto &definition : definitions)

@@ -38,11 +38,11 @@ namespace riprap {
 
   ColumnWindow QuantityPostProcessor::window(const CsvSeries &series) const
   {
-    const double        after  = arguments.option("after");
-    const double        until  = arguments.option("until");
-    const auto         &times  = series.column("time");
-    const auto         &values = series.column(arguments.column);
-    ColumnWindow        rows;
+    const double after  = arguments.option("after");
+    const double until  = arguments.option("until");
+    const auto  &times  = series.column("time");
+    const auto  &values = series.column(arguments.column);
+    ColumnWindow rows;
     for (unsigned int i = 0; i < times.size(); ++i)
       if (times[i] >= after && times[i] <= until)
         {
@@ -59,8 +59,8 @@ namespace riprap {
     return registry().emplace(name, std::move(entry)).second;
   }
 
-  const std::map<std::string, PostProcessorRegistry::Entry> &
-  PostProcessorRegistry::entries()
+  const std::map<std::string, PostProcessorRegistry::Entry>
+    &PostProcessorRegistry::entries()
   {
     return registry();
   }
@@ -72,17 +72,17 @@ namespace riprap {
       {
         text += (text.empty() ? "" : "; ") + name + " (" + entry.description;
         for (const auto &[option, default_value] : entry.options)
-          text += ", option " + option +
-                  (std::isnan(default_value) ? " required"
-                                             : " default " + format_number(default_value));
+          text +=
+            ", option " + option +
+            (std::isnan(default_value) ? " required"
+                                       : " default " + format_number(default_value));
         text += ")";
       }
     return text;
   }
 
-  std::unique_ptr<QuantityPostProcessor>
-  PostProcessorRegistry::create(const std::string              &text,
-                                const std::vector<std::string> &columns)
+  std::unique_ptr<QuantityPostProcessor> PostProcessorRegistry::create(
+    const std::string &text, const std::vector<std::string> &columns)
   {
     std::istringstream     in(text);
     std::string            name;
@@ -110,8 +110,8 @@ namespace riprap {
       {
         double value;
         if (arguments.options.count(option) == 0)
-          throw std::invalid_argument("the post-processor " + name +
-                                      " has no option '" + option + "'");
+          throw std::invalid_argument("the post-processor " + name + " has no option '" +
+                                      option + "'");
         if (!(in >> value))
           throw std::invalid_argument("the option '" + option + "' needs a number");
         arguments.options[option] = value;

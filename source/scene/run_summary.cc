@@ -40,7 +40,8 @@ namespace riprap {
       return json_object(
         {{"min", json_number(*low)},
          {"mean",
-          json_number(std::accumulate(values.begin(), values.end(), 0.0) / values.size())},
+          json_number(std::accumulate(values.begin(), values.end(), 0.0) /
+                      values.size())},
          {"max", json_number(*high)}},
         2);
     }
@@ -58,14 +59,14 @@ namespace riprap {
         {"value", optional_number(result.value)}};
       if (!result.value)
         members.emplace_back("undefined because", json_string(result.undefined_reason));
-      members.insert(members.end(),
-                     {{"reference", optional_number(result.reference)},
-                      {"relative error", optional_number(result.relative_error())},
-                      {"accepted low", optional_number(result.low)},
-                      {"accepted high", optional_number(result.high)},
-                      {"within tolerance",
-                       result.has_tolerance() ? (result.accepted() ? "true" : "false") :
-                                                "null"}});
+      members.insert(
+        members.end(),
+        {{"reference", optional_number(result.reference)},
+         {"relative error", optional_number(result.relative_error())},
+         {"accepted low", optional_number(result.low)},
+         {"accepted high", optional_number(result.high)},
+         {"within tolerance",
+          result.has_tolerance() ? (result.accepted() ? "true" : "false") : "null"}});
       return json_object(members, 4);
     }
   } // namespace
@@ -78,7 +79,7 @@ namespace riprap {
     std::ostringstream info;
     deal_ii->print_info(info);
     // One line: deal.II wraps its messages.
-    std::string reason, word;
+    std::string        reason, word;
     std::istringstream words(info.str());
     while (words >> word)
       reason += (reason.empty() ? "" : " ") + word;

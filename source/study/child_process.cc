@@ -31,7 +31,8 @@ namespace riprap {
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
     posix_spawn_file_actions_addclose(&actions, STDIN_FILENO);
     pid_t     pid;
-    const int failed = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    const int failed =
+      posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
     if (failed != 0)
       throw std::runtime_error("cannot start " + arguments[0] + ": " +
@@ -49,7 +50,8 @@ namespace riprap {
           break;
         if (done < 0 && errno != EINTR)
           throw std::runtime_error("lost the child process " + arguments[0]);
-        const double seconds = std::chrono::duration<double>(clock::now() - start).count();
+        const double seconds =
+          std::chrono::duration<double>(clock::now() - start).count();
         if (time_limit > 0 && seconds > time_limit && !exit.timed_out)
           {
             exit.timed_out = true;

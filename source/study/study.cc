@@ -41,7 +41,8 @@ namespace riprap {
     {
       std::string safe;
       for (const char c : text)
-        safe += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' ? c : '-';
+        safe +=
+          std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' ? c : '-';
       return safe;
     }
 
@@ -67,10 +68,33 @@ namespace riprap {
     std::optional<double> number_at(const boost::property_tree::ptree &tree,
                                     const std::string                 &path)
     {
-      const auto text = tree.get_optional<std::string>(boost::property_tree::ptree::path_type(path, '|'));
+      const auto text =
+        tree.get_optional<std::string>(boost::property_tree::ptree::path_type(path, '|'));
       if (!text || *text == "null" || text->empty())
         return std::nullopt;
       return std::stod(*text);
+    }
+
+    // The sweep names a setting refers to as '{<sweep>}'.
+    std::vector<std::string> placeholder_names(const std::string &setting)
+    {
+      std::vector<std::string> names;
+      for (auto open = setting.find('{'); open != std::string::npos;
+           open      = setting.find('{', open + 1))
+        {
+               const auto close = setting.find('}', open);
+               if (close == std::string::npos)
+            break;
+          names.push_back(setting.substr(open + 1, close - open - 1));
+        }
+      return names;
+    }
+
+    std::string trimmed(const std::string &text)
+    {
+      const auto first = text.find_first_not_of(" \t");
+      const auto last  = text.find_last_not_of(" \t");
+      return first == std::string::npos ? "" : text.substr(first, last - first + 1);
     }
 
     std::string last_line(const std::string &file_name)
@@ -129,10 +153,8 @@ namespace riprap {
                           Anything(),
                           "The key the values are given to, 'subsection/key' (or "
                           "'scene' for the scene file); empty with variants.");
-        prm.declare_entry("values",
-                          "",
-                          Anything(),
-                          "The values of the parameter, separated by ','.");
+        prm.declare_entry(
+          "values", "", Anything(), "The values of the parameter, separated by ','.");
         prm.declare_entry(
           "variants",
           "",
@@ -169,13 +191,8 @@ namespace riprap {
     parse_sweeps();
     if (sweeps.empty())
       file.fail("", "the study has no 'subsection sweep <name>'");
-    const bool scene_swept =
-      std::any_of(sweeps.begin(), sweeps.end(), [](const Sweep &sweep) {
-        return !sweep.settings[0].empty() &&
-               sweep.settings[0][0].rfind(scene_parameter + " = ", 0) == 0;
-      });
-    if (base_scene.empty() && !scene_swept)
-      file.fail("scene", "the study needs a scene");
+    // Every run's scene must exist before the first starts.
+    make_members();
   }
 
   void Study::parse_sweeps()
@@ -191,7 +208,7 @@ namespace riprap {
         const std::string parameter = prm.get("parameter");
         const auto        values    = split_list(prm.get("values"), ',');
         const auto        variants  = split_list(prm.get("variants"), '|');
-        sweep.placeholder = parameter.empty() && variants.empty();
+        sweep.placeholder           = parameter.empty() && variants.empty();
         if (values.empty() == variants.empty())
           file.fail(path + "/values", "a sweep needs values or variants, not both");
         if (!variants.empty() && !parameter.empty())
@@ -200,17 +217,18 @@ namespace riprap {
         for (const auto &value : values)
           {
             sweep.labels.push_back(value);
-            sweep.settings.push_back(parameter.empty() ?
-                                       std::vector<std::string>() :
-                                       std::vector<std::string>{parameter + " = " + value});
+            sweep.settings.push_back(
+              parameter.empty() ? std::vector<std::string>()
+                                : std::vector<std::string>{parameter + " = " + value});
           }
         for (const auto &variant : variants)
           {
             const auto colon = variant.find(':');
             if (colon == std::string::npos || colon == 0)
               file.fail(path + "/variants",
-                        "'" + variant + "' is not of the form '<label>: key = value; ...'");
-            sweep.labels.push_back(split_list(variant.substr(0, colon), ',').at(0));
+                        "'" + variant +
+                          "' is not of the form '<label>: key = value; ...'");
+            sweep.labels.push_back(trimmed(variant.substr(0, colon)));
             std::vector<std::string> settings;
             for (const auto &setting : split_list(variant.substr(colon + 1), ';'))
               {
@@ -242,14 +260,9 @@ namespace riprap {
         refinement_sweeps += sweep.refinement;
         for (const auto &settings : sweep.settings)
           for (const auto &setting : settings)
-            for (auto open = setting.find('{'); open != std::string::npos;
-                 open      = setting.find('{', open + 1))
+            for (const auto &name : placeholder_names(setting))
               {
-                const auto  close = setting.find('}', open);
-                const auto  name  = setting.substr(open + 1, close - open - 1);
-                const auto &all   = sweeps;
-                if (close == std::string::npos ||
-                    std::none_of(all.begin(), all.end(), [&](const Sweep &other) {
+                if (std::none_of(sweeps.begin(), sweeps.end(), [&](const Sweep &other) {
                       return other.name == name;
                     }))
                   file.fail(sweep_label + sweep.name + "/variants",
@@ -273,13 +286,14 @@ namespace riprap {
     while (true)
       {
         Member member;
-        member.choice = choice;
-        member.scene  = base_scene;
+        member.choice    = choice;
+        member.scene     = base_scene;
         member.overrides = common_settings;
         for (unsigned int s = 0; s < sweeps.size(); ++s)
           {
             const auto &label = sweeps[s].labels[choice[s]];
-            member.id += (s ? "_" : "") + folder_safe(sweeps[s].name) + "-" + folder_safe(label);
+            member.id +=
+              (s ? "_" : "") + folder_safe(sweeps[s].name) + "-" + folder_safe(label);
             for (std::string setting : sweeps[s].settings[choice[s]])
               {
                 for (unsigned int other = 0; other < sweeps.size(); ++other)
@@ -287,20 +301,24 @@ namespace riprap {
                     const std::string mark = "{" + sweeps[other].name + "}";
                     for (auto at = setting.find(mark); at != std::string::npos;
                          at      = setting.find(mark))
-                      setting.replace(at, mark.size(), sweeps[other].labels[choice[other]]);
+                      setting.replace(
+                        at, mark.size(), sweeps[other].labels[choice[other]]);
                   }
                 const auto equals = setting.find('=');
-                const auto key    = split_list(setting.substr(0, equals), ',').at(0);
-                if (key == scene_parameter)
-                  member.scene = split_list(setting.substr(equals + 1), ',').at(0);
+                if (trimmed(setting.substr(0, equals)) == scene_parameter)
+                  member.scene = trimmed(setting.substr(equals + 1));
                 else
                   member.overrides.push_back(setting);
               }
           }
+        if (member.scene.empty())
+          file.fail("scene", "the study needs a scene (or a sweep of the scene)");
         member.scene =
           std::filesystem::absolute(std::filesystem::path(folder) / member.scene)
             .lexically_normal()
             .string();
+        if (!std::filesystem::is_regular_file(member.scene))
+          file.fail("scene", "there is no scene file " + member.scene);
         member.directory = output_directory + "/runs/" + member.id;
         member.status    = "pending";
         member.overrides.push_back("output/directory = " + member.directory);
@@ -347,16 +365,16 @@ namespace riprap {
       }
     member.status  = status;
     member.message = summary.get<std::string>("message", "");
-    for (const auto &[figure, path] :
-         std::vector<std::pair<std::string, std::string>>{{"steps", "steps"},
-                                                          {"cells_mean", "cells|mean"},
-                                                          {"cells_max", "cells|max"},
-                                                          {"dofs_mean", "dofs|mean"},
-                                                          {"dofs_max", "dofs|max"},
-                                                          {"dimension", "dimension"},
-                                                          {"final_time", "final time"},
-                                                          {"wall_time", "wall time"},
-                                                          {"core_seconds", "core seconds"}})
+    for (const auto &[figure, path] : std::vector<std::pair<std::string, std::string>>{
+           {"steps", "steps"},
+           {"cells_mean", "cells|mean"},
+           {"cells_max", "cells|max"},
+           {"dofs_mean", "dofs|mean"},
+           {"dofs_max", "dofs|max"},
+           {"dimension", "dimension"},
+           {"final_time", "final time"},
+           {"wall_time", "wall time"},
+           {"core_seconds", "core seconds"}})
       if (const auto value = number_at(summary, path))
         member.figures[figure] = *value;
     double peak = 0;
@@ -374,8 +392,9 @@ namespace riprap {
         const auto low     = number_at(result, "accepted low");
         const auto high    = number_at(result, "accepted high");
         if (low && high && quantity.reference)
-          quantity.tolerance = 0.5 * (*high - *low) /
-                               (*quantity.reference == 0 ? 1 : std::abs(*quantity.reference));
+          quantity.tolerance =
+            0.5 * (*high - *low) /
+            (*quantity.reference == 0 ? 1 : std::abs(*quantity.reference));
         const auto within = result.get<std::string>("within tolerance", "null");
         if (within != "null")
           quantity.within_tolerance = within == "true";
@@ -384,7 +403,9 @@ namespace riprap {
     return true;
   }
 
-  void Study::run_member(Member &member, const unsigned int number, const unsigned int count)
+  void Study::run_member(Member            &member,
+                         const unsigned int number,
+                         const unsigned int count)
   {
     std::cout << "[" << number << "/" << count << "] " << member.id << ": " << std::flush;
     if (read_summary(member, true))
@@ -425,14 +446,15 @@ namespace riprap {
     const bool summary = read_summary(member, false);
     if (exit.timed_out)
       {
-        member.status  = "failed";
-        member.message = "stopped at the time limit of " + format_number(time_limit) + " s";
+        member.status = "failed";
+        member.message =
+          "stopped at the time limit of " + format_number(time_limit) + " s";
       }
     else if (!summary || member.status == "stopped")
       {
         member.status  = "failed";
-        member.message = (exit.signal ? "killed by signal " + std::to_string(exit.signal) :
-                                        "exit status " + std::to_string(exit.status)) +
+        member.message = (exit.signal ? "killed by signal " + std::to_string(exit.signal)
+                                      : "exit status " + std::to_string(exit.status)) +
                          ": " + last_line(log);
       }
     std::cout << member.status;
@@ -445,9 +467,10 @@ namespace riprap {
 
   void Study::add_orders(std::vector<Member> &members) const
   {
-    const auto refinement = std::find_if(sweeps.begin(), sweeps.end(), [](const Sweep &sweep) {
-      return sweep.refinement;
-    });
+    const auto refinement =
+      std::find_if(sweeps.begin(), sweeps.end(), [](const Sweep &sweep) {
+        return sweep.refinement;
+      });
     if (refinement == sweeps.end())
       return;
     const unsigned int r = refinement - sweeps.begin();
@@ -469,8 +492,9 @@ namespace riprap {
         for (auto &[name, quantity] : member.quantities)
           {
             const auto other = coarser->quantities.find(name);
-            if (other == coarser->quantities.end() || !quantity.error || !other->second.error ||
-                *quantity.error <= 0 || *other->second.error <= 0 || dofs_ratio <= 1)
+            if (other == coarser->quantities.end() || !quantity.error ||
+                !other->second.error || *quantity.error <= 0 ||
+                *other->second.error <= 0 || dofs_ratio <= 1)
               continue;
             // Errors against h ~ N^(-1/dim), N the mean DoF count.
             quantity.order = std::log(*other->second.error / *quantity.error) /
@@ -491,8 +515,8 @@ namespace riprap {
 
   void Study::write_table(const std::vector<Member> &members) const
   {
-    const auto          names = quantity_names(members);
-    std::ostringstream  table;
+    const auto                     names = quantity_names(members);
+    std::ostringstream             table;
     const std::vector<std::string> figures{"steps",
                                            "cells_mean",
                                            "cells_max",
@@ -508,7 +532,8 @@ namespace riprap {
     for (const auto &figure : figures)
       table << "," << figure;
     for (const auto &name : names)
-      for (const char *part : {"", " reference", " error", " tolerance", " within tolerance", " order"})
+      for (const char *part :
+           {"", " reference", " error", " tolerance", " within tolerance", " order"})
         table << "," << csv_cell(name + part);
     table << "\n";
     for (const auto &member : members)
@@ -517,25 +542,27 @@ namespace riprap {
         for (unsigned int s = 0; s < sweeps.size(); ++s)
           table << "," << csv_cell(sweeps[s].labels[member.choice[s]]);
         table << "," << csv_cell(member.status) << ","
-              << (member.reused ? std::string() : std::to_string(member.exit_status)) << ","
-              << csv_cell(member.message);
+              << (member.reused ? std::string() : std::to_string(member.exit_status))
+              << "," << csv_cell(member.message);
         for (const auto &figure : figures)
           {
             const auto found = member.figures.find(figure);
             table << ","
-                  << csv_number(found == member.figures.end() ? std::nullopt :
-                                                                std::optional(found->second));
+                  << csv_number(found == member.figures.end()
+                                  ? std::nullopt
+                                  : std::optional(found->second));
           }
         for (const auto &name : names)
           {
-            const auto found = member.quantities.find(name);
+            const auto     found = member.quantities.find(name);
             const Quantity quantity =
               found == member.quantities.end() ? Quantity() : found->second;
-            table << "," << csv_number(quantity.value) << "," << csv_number(quantity.reference)
-                  << "," << csv_number(quantity.error) << "," << csv_number(quantity.tolerance)
-                  << ","
-                  << (quantity.within_tolerance ? (*quantity.within_tolerance ? "yes" : "no") :
-                                                  "")
+            table << "," << csv_number(quantity.value) << ","
+                  << csv_number(quantity.reference) << "," << csv_number(quantity.error)
+                  << "," << csv_number(quantity.tolerance) << ","
+                  << (quantity.within_tolerance
+                        ? (*quantity.within_tolerance ? "yes" : "no")
+                        : "")
                   << "," << csv_number(quantity.order);
           }
         table << "\n";
@@ -572,8 +599,8 @@ namespace riprap {
     catch (const std::runtime_error &)
       {}
     if (exit.status != 0)
-      std::cout << "  no study.png (python3 with matplotlib is needed): " << last_line(log)
-                << "\n";
+      std::cout << "  no study.png (python3 with matplotlib is needed): "
+                << last_line(log) << "\n";
   }
 
   int Study::run()
@@ -603,7 +630,8 @@ namespace riprap {
         std::string orders;
         for (const auto &[name, quantity] : member.quantities)
           if (quantity.order)
-            orders += (orders.empty() ? "" : ", ") + name + " " + format_number(std::round(100 * *quantity.order) / 100);
+            orders += (orders.empty() ? "" : ", ") + name + " " +
+                      format_number(std::round(100 * *quantity.order) / 100);
         if (!orders.empty())
           std::cout << "  observed orders at " << member.id << ": " << orders << "\n";
       }

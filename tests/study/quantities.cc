@@ -21,7 +21,9 @@
 namespace {
   const std::vector<std::string> columns{"time", "signal", "decay", "parabola"};
 
-  void evaluate(std::ostream &out, const riprap::CsvSeries &series, const std::string &text)
+  void evaluate(std::ostream            &out,
+                const riprap::CsvSeries &series,
+                const std::string       &text)
   {
     out << text << ": ";
     try
@@ -40,7 +42,8 @@ namespace {
       }
   }
 
-  void declare_quantities(dealii::ParameterHandler &prm, const std::set<std::string> &opened)
+  void declare_quantities(dealii::ParameterHandler    &prm,
+                          const std::set<std::string> &opened)
   {
     riprap::QuantitiesOfInterest::declare_parameters(prm, opened);
   }
@@ -61,8 +64,7 @@ int main(int argc, char **argv)
   for (unsigned int i = 0; i <= 1000; ++i)
     {
       const double t = 0.01 * i;
-      series.add_row(
-        {t, 2 + 3 * std::sin(2 * M_PI * 1.5 * t), 1 - std::exp(-t), t * t});
+      series.add_row({t, 2 + 3 * std::sin(2 * M_PI * 1.5 * t), 1 - std::exp(-t), t * t});
     }
   for (const char *text : {"final parabola",
                            "final parabola until 5",
@@ -95,54 +97,56 @@ int main(int argc, char **argv)
 
   // Acceptance: a reference with an absolute or a relative tolerance, a reference
   // alone (reported, never refused), a check's range.
-  const std::string definitions = "subsection quantities of interest\n"
-                                  "  set checks = max signal 4.9 5.1 after 2; final decay 0 0.5\n"
-                                  "  subsection quantity peak\n"
-                                  "    set value = max signal after 2\n"
-                                  "    set reference = 5\n"
-                                  "    set tolerance = 0.01\n"
-                                  "  end\n"
-                                  "  subsection quantity frequency\n"
-                                  "    set value = frequency signal after 2\n"
-                                  "    set reference = 1.6\n"
-                                  "    set relative tolerance = 0.05\n"
-                                  "  end\n"
-                                  "  subsection quantity never oscillates\n"
-                                  "    set value = frequency decay\n"
-                                  "    set reference = 1\n"
-                                  "    set tolerance = 1\n"
-                                  "  end\n"
-                                  "  subsection quantity energy\n"
-                                  "    set value = mean parabola\n"
-                                  "    set reference = 33\n"
-                                  "  end\n"
-                                  "end\n";
+  const std::string definitions =
+    "subsection quantities of interest\n"
+    "  set checks = max signal 4.9 5.1 after 2; final decay 0 0.5\n"
+    "  subsection quantity peak\n"
+    "    set value = max signal after 2\n"
+    "    set reference = 5\n"
+    "    set tolerance = 0.01\n"
+    "  end\n"
+    "  subsection quantity frequency\n"
+    "    set value = frequency signal after 2\n"
+    "    set reference = 1.6\n"
+    "    set relative tolerance = 0.05\n"
+    "  end\n"
+    "  subsection quantity never oscillates\n"
+    "    set value = frequency decay\n"
+    "    set reference = 1\n"
+    "    set tolerance = 1\n"
+    "  end\n"
+    "  subsection quantity energy\n"
+    "    set value = mean parabola\n"
+    "    set reference = 33\n"
+    "  end\n"
+    "end\n";
   const riprap::ParameterFile  file("quantities.prm", definitions, declare_quantities);
   riprap::QuantitiesOfInterest quantities;
   quantities.parse_parameters(file, columns);
   std::ostringstream report;
-  const int code = riprap::QuantitiesOfInterest::report(quantities.evaluate(series), report);
+  const int          code =
+    riprap::QuantitiesOfInterest::report(quantities.evaluate(series), report);
   out << report.str() << "exit code " << code << '\n';
 
   out << "sha256(''): " << riprap::sha256_hex("") << '\n'
       << "sha256('abc'): " << riprap::sha256_hex("abc") << '\n'
       << "sha256(448 bits): "
-      << riprap::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") << '\n'
+      << riprap::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq")
+      << '\n'
       << "sha256(1000 x 'a'): " << riprap::sha256_hex(std::string(1000, 'a')) << '\n';
 
   out << "json: " << riprap::json_string("a\"b\\c\nd\te") << ' '
       << riprap::json_number(std::nan("")) << ' ' << riprap::json_number(0.1) << ' '
-      << riprap::json_object({{"x", "1"}, {"y", riprap::json_array({"2", "3"}, 2)}}) << '\n';
+      << riprap::json_object({{"x", "1"}, {"y", riprap::json_array({"2", "3"}, 2)}})
+      << '\n';
 
   // Overrides replace the file's values; bad ones name the command line.
   {
     std::ofstream scene("scene.prm");
     scene << "subsection simulation\n  set end time = 1\nend\n";
   }
-  const riprap::ParameterFile overridden("scene.prm",
-                                         declare_time,
-                                         {"simulation/end time = 2.5",
-                                          "simulation/max cfl=0.25"});
+  const riprap::ParameterFile overridden(
+    "scene.prm", declare_time, {"simulation/end time = 2.5", "simulation/max cfl=0.25"});
   {
     riprap::ScopedSubsection section(overridden.handler(), "simulation");
     out << "end time " << overridden.handler().get_double("end time") << ", max cfl "
@@ -158,8 +162,10 @@ int main(int argc, char **argv)
     {
       out << error.what() << '\n';
     }
-  for (const char *bad : {"simulation/end time", "simulation/end tim = 2",
-                          "simulation/max cfl = fast", "nowhere/end time = 2"})
+  for (const char *bad : {"simulation/end time",
+                          "simulation/end tim = 2",
+                          "simulation/max cfl = fast",
+                          "nowhere/end time = 2"})
     try
       {
         riprap::ParameterFile refused("scene.prm", declare_time, {bad});

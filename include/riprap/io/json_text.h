@@ -17,5 +17,6 @@ namespace riprap {
                           unsigned int indent = 0);
 
   /// A JSON array of elements that are JSON texts already.
-  std::string json_array(const std::vector<std::string> &elements, unsigned int indent = 0);
+  std::string json_array(const std::vector<std::string> &elements,
+                         unsigned int                    indent = 0);
 } // namespace riprap

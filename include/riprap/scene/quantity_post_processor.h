@@ -72,8 +72,8 @@ namespace riprap {
   class PostProcessorRegistry
   {
   public:
-    using Factory =
-      std::function<std::unique_ptr<QuantityPostProcessor>(const PostProcessorArguments &)>;
+    using Factory = std::function<std::unique_ptr<QuantityPostProcessor>(
+      const PostProcessorArguments &)>;
 
     struct Entry
     {
@@ -96,8 +96,8 @@ namespace riprap {
      * std::invalid_argument naming what is wrong. The column must be one of
      * @p columns.
      */
-    static std::unique_ptr<QuantityPostProcessor>
-    create(const std::string &text, const std::vector<std::string> &columns);
+    static std::unique_ptr<QuantityPostProcessor> create(
+      const std::string &text, const std::vector<std::string> &columns);
   };
 
   /// What a post-processor's file calls, at static initialisation, to add it.
@@ -107,10 +107,9 @@ namespace riprap {
                                const std::map<std::string, double> &options = {})
   {
     return PostProcessorRegistry::add(
-      name,
-      {description, options, [](const PostProcessorArguments &arguments) {
-         return std::make_unique<PostProcessor>(arguments);
-       }});
+      name, {description, options, [](const PostProcessorArguments &arguments) {
+               return std::make_unique<PostProcessor>(arguments);
+             }});
   }
 
   /// The value a required option is declared with.

@@ -62,8 +62,8 @@ namespace riprap {
 
   private:
     int  run_steps();
-    void write_summary(const std::string &status,
-                       const std::string &message,
+    void write_summary(const std::string                 &status,
+                       const std::string                 &message,
                        const std::vector<QuantityResult> &results,
                        bool                               collective);
     void parse_parameters(const ParameterFile &file);

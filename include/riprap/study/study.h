@@ -37,8 +37,8 @@ namespace riprap {
   private:
     struct Sweep
     {
-      std::string                           name;
-      std::vector<std::string>              labels;
+      std::string              name;
+      std::vector<std::string> labels;
       /// The `--set` texts of each label, `{<sweep>}` not yet replaced.
       std::vector<std::vector<std::string>> settings;
       bool                                  refinement = false;
@@ -54,25 +54,25 @@ namespace riprap {
 
     struct Member
     {
-      std::vector<unsigned int>       choice; ///< a label index per sweep
-      std::string                     id;
-      std::string                     scene;
-      std::vector<std::string>        overrides;
-      std::string                     directory;
-      std::string                     status, message;
-      int                             exit_status = 0;
-      bool                            reused      = false;
-      std::map<std::string, double>   figures; ///< steps, cells_mean, ... from the summary
+      std::vector<unsigned int>     choice; ///< a label index per sweep
+      std::string                   id;
+      std::string                   scene;
+      std::vector<std::string>      overrides;
+      std::string                   directory;
+      std::string                   status, message;
+      int                           exit_status = 0;
+      bool                          reused      = false;
+      std::map<std::string, double> figures; ///< steps, cells_mean, ... from the summary
       std::map<std::string, Quantity> quantities;
     };
 
-    void                     parse_sweeps();
-    std::vector<Member>      make_members() const;
-    bool                     read_summary(Member &member, bool only_if_current) const;
-    void                     run_member(Member &member, unsigned int number, unsigned int count);
-    void                     add_orders(std::vector<Member> &members) const;
-    void                     write_table(const std::vector<Member> &members) const;
-    void                     plot() const;
+    void                parse_sweeps();
+    std::vector<Member> make_members() const;
+    bool                read_summary(Member &member, bool only_if_current) const;
+    void run_member(Member &member, unsigned int number, unsigned int count);
+    void add_orders(std::vector<Member> &members) const;
+    void write_table(const std::vector<Member> &members) const;
+    void plot() const;
     std::vector<std::string> quantity_names(const std::vector<Member> &members) const;
 
     const ParameterFile     &file;

@@ -14,9 +14,9 @@ namespace riprap {
       double evaluate(const CsvSeries &series) const override
       {
         const auto rows    = window(series);
-        const auto extreme = largest ?
-                               std::max_element(rows.values.begin(), rows.values.end()) :
-                               std::min_element(rows.values.begin(), rows.values.end());
+        const auto extreme = largest
+                               ? std::max_element(rows.values.begin(), rows.values.end())
+                               : std::min_element(rows.values.begin(), rows.values.end());
         return time_of ? rows.times[extreme - rows.values.begin()] : *extreme;
       }
     };

@@ -13,9 +13,10 @@ namespace riprap {
       std::vector<double> crossings;
       for (unsigned int i = 1; i < rows.values.size(); ++i)
         if (rows.values[i - 1] < mean && rows.values[i] >= mean)
-          crossings.push_back(rows.times[i - 1] + (rows.times[i] - rows.times[i - 1]) *
-                                                    (mean - rows.values[i - 1]) /
-                                                    (rows.values[i] - rows.values[i - 1]));
+          crossings.push_back(rows.times[i - 1] +
+                              (rows.times[i] - rows.times[i - 1]) *
+                                (mean - rows.values[i - 1]) /
+                                (rows.values[i] - rows.values[i - 1]));
       return crossings;
     }
 
@@ -24,7 +25,8 @@ namespace riprap {
     {
       const auto crossings = upward_crossings(rows);
       if (crossings.size() < 2)
-        throw QuantityUndefined(column + " does not oscillate about its mean in the window");
+        throw QuantityUndefined(column +
+                                " does not oscillate about its mean in the window");
       return (crossings.size() - 1) / (crossings.back() - crossings.front());
     }
 

@@ -23,7 +23,7 @@ namespace riprap {
         if (start < rows.times.front())
           throw QuantityUndefined("the window of " + column() +
                                   " is shorter than the span");
-        double sum = 0, low = rows.values.back(), high = rows.values.back();
+        double       sum = 0, low = rows.values.back(), high = rows.values.back();
         unsigned int count = 0;
         for (unsigned int i = 0; i < rows.values.size(); ++i)
           if (rows.times[i] >= start)

@@ -17,10 +17,10 @@ namespace riprap {
         const auto   rows = window(series);
         const double time = arguments.option("time");
         if (time < rows.times.front() || time > rows.times.back())
-          throw QuantityUndefined("the run's rows of " + column() + " do not reach t = " +
-                                  format_number(time));
-        const auto after =
-          std::lower_bound(rows.times.begin(), rows.times.end(), time) - rows.times.begin();
+          throw QuantityUndefined("the run's rows of " + column() +
+                                  " do not reach t = " + format_number(time));
+        const auto after = std::lower_bound(rows.times.begin(), rows.times.end(), time) -
+                           rows.times.begin();
         if (rows.times[after] == time)
           return rows.values[after];
         const double weight =
