@@ -17,7 +17,7 @@ namespace {
       << "usage: riprap SCENE.prm [--set 'SUBSECTION/KEY = VALUE']...\n"
          "                                    run the scene, each --set replacing a\n"
          "                                    value of the file\n"
-         "       riprap study STUDY.prm            run the scene of a study file over\n"
+         "       riprap study STUDY.prm       run the scene of a study file over\n"
          "                                    its sweeps: study.csv, study.png\n"
          "       riprap --print-parameters [prm|json|markdown]\n"
          "                                    print every parameter with its default,\n"
@@ -97,9 +97,16 @@ int main(int argc, char **argv)
   const std::vector<std::string> arguments(argv + 1, argv + argc);
   // A study starts its runs as processes of their own (with mpirun for several
   // ranks), so it must not be an MPI process itself.
-  if (arguments.size() == 2 && arguments[0] == "study")
-    return riprap::run_study_file(arguments[1],
-                                  std::filesystem::canonical("/proc/self/exe").string());
+  if (!arguments.empty() && arguments[0] == "study")
+    {
+      if (arguments.size() != 2)
+        {
+          print_usage();
+          return 1;
+        }
+      return riprap::run_study_file(arguments[1],
+                                    std::filesystem::canonical("/proc/self/exe").string());
+    }
 
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
 
