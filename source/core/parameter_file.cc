@@ -259,6 +259,19 @@ namespace riprap {
       prm.leave_subsection();
   }
 
+  std::vector<std::string> named_subsections(const std::set<std::string> &opened,
+                                             const std::string           &prefix)
+  {
+    std::vector<std::string> names;
+    for (const auto &path : opened)
+      if (path.rfind(prefix, 0) == 0 &&
+          path.find('/', prefix.size()) == std::string::npos)
+        names.push_back(path.substr(prefix.size()));
+    if (names.empty() && opened.empty())
+      names.push_back("default");
+    return names;
+  }
+
   std::vector<std::string> split_list(const std::string &text, const char separator)
   {
     std::vector<std::string> pieces;

@@ -15,20 +15,11 @@ namespace riprap::dem {
   namespace {
     const std::string section = "particles";
 
-    /// Names of the `<kind> <name>` subsections of `particles` that the file opens; a
-    /// documentation run (nothing opened) gets one named "default".
+    /// Names of the `<kind> <name>` subsections of `particles` that the file opens.
     std::vector<std::string> names_in(const std::set<std::string> &opened,
                                       const std::string           &kind)
     {
-      const std::string        prefix = section + "/" + kind + " ";
-      std::vector<std::string> names;
-      for (const auto &path : opened)
-        if (path.rfind(prefix, 0) == 0 &&
-            path.find('/', prefix.size()) == std::string::npos)
-          names.push_back(path.substr(prefix.size()));
-      if (names.empty() && opened.empty())
-        names.push_back("default");
-      return names;
+      return named_subsections(opened, section + "/" + kind + " ");
     }
 
     Eigen::Vector3d parse_vector(const ParameterFile &file,

@@ -13,13 +13,7 @@ namespace riprap {
     // The names of the `quantity <name>` subsections a file opens.
     std::vector<std::string> quantity_names(const std::set<std::string> &opened)
     {
-      const std::string        prefix = section + "/" + quantity_label;
-      std::vector<std::string> names;
-      for (const auto &path : opened)
-        if (path.rfind(prefix, 0) == 0 &&
-            path.find('/', prefix.size()) == std::string::npos)
-          names.push_back(path.substr(prefix.size()));
-      return names;
+      return named_subsections(opened, section + "/" + quantity_label);
     }
 
     // Those names in the order of the file's lines.
@@ -86,10 +80,7 @@ namespace riprap {
       "<high> [<option> <number>]...' separated by ';' (the post-processors as for a "
       "quantity's value); a failed check gives exit code 2.");
 
-    auto names = quantity_names(opened);
-    if (names.empty())
-      names.push_back("default");
-    for (const auto &name : names)
+    for (const auto &name : quantity_names(opened))
       {
         ScopedSubsection quantity(prm, quantity_label + name);
         prm.declare_entry(

@@ -21,11 +21,7 @@ namespace riprap {
 
     std::vector<std::string> sweep_names(const std::set<std::string> &opened)
     {
-      std::vector<std::string> names;
-      for (const auto &path : opened)
-        if (path.rfind(sweep_label, 0) == 0 && path.find('/') == std::string::npos)
-          names.push_back(path.substr(sweep_label.size()));
-      return names;
+      return named_subsections(opened, sweep_label);
     }
 
     std::string file_text(const std::string &name)
@@ -142,10 +138,7 @@ namespace riprap {
                       "Stop a run after this much wall time [s] and record it as failed "
                       "(0: no limit).");
 
-    auto names = sweep_names(opened);
-    if (names.empty())
-      names.push_back("default");
-    for (const auto &name : names)
+    for (const auto &name : sweep_names(opened))
       {
         ScopedSubsection sweep(prm, sweep_label + name);
         prm.declare_entry("parameter",

@@ -24,14 +24,9 @@ import subprocess
 import sys
 import tempfile
 
+from verdicts import check, finish
+
 riprap, scene = sys.argv[1], os.path.abspath(sys.argv[2])
-failures = []
-
-
-def check(condition, what):
-    print(("ok " if condition else "FAILED ") + what)
-    if not condition:
-        failures.append(what)
 
 
 def run(*overrides, ranks=2):
@@ -130,4 +125,4 @@ check(code == 1 and "--set on the command line: 'fluid/viscosity'" in log
       and not os.path.exists("refused/summary.json"),
       f"a bad --set: exit code {code}, {log.strip()}")
 
-sys.exit(1 if failures else 0)
+finish()

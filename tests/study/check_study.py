@@ -20,14 +20,9 @@ import subprocess
 import sys
 import tempfile
 
+from verdicts import check, finish
+
 riprap, scene = sys.argv[1], os.path.abspath(sys.argv[2])
-failures = []
-
-
-def check(condition, what):
-    print(("ok " if condition else "FAILED ") + what)
-    if not condition:
-        failures.append(what)
 
 
 def study(text):
@@ -100,4 +95,4 @@ for bad, expected in (
     check(code == 1 and expected in log and len(log.strip().splitlines()) == 1,
           f"bad study: exit code {code}, {log.strip()}")
 
-sys.exit(1 if failures else 0)
+finish()

@@ -93,6 +93,14 @@ namespace riprap {
     unsigned int              depth;
   };
 
+  /**
+   * The names of the subsections `<prefix><name>` that @p opened holds directly, e.g.
+   * with the prefix "particles/template " the template names; a documentation run
+   * (nothing opened) gets one named "default".
+   */
+  std::vector<std::string> named_subsections(const std::set<std::string> &opened,
+                                             const std::string           &prefix);
+
   /// Split "a, b, c" at @p separator and trim blanks around each piece.
   std::vector<std::string> split_list(const std::string &text, char separator);
 
