@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <numeric>
 #include <sstream>
@@ -156,6 +157,8 @@ namespace riprap {
                     {"peak memory per rank MiB", json_array(peak_mib, 2)},
                     {"timer sections on rank 0", json_object(sections, 2)},
                     {"quantities of interest", json_array(quantities, 2)}});
+    // A run may fail before it made its output folder.
+    std::filesystem::create_directories(directory);
     write_atomically(directory + "/summary.json", json_object(members) + "\n");
   }
 } // namespace riprap
