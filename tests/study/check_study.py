@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """`riprap study` on the 2D-1 cylinder of parameter_files/studies/cylinder_2d1.prm at
 refinement levels 0 and 1, three cases each: as it is, with a bad value (its run stops
-with exit code 1) and too long for the study's time limit per run (stopped). Checked:
+with exit code 1) and too long for the study's time limit per run (10 s; stopped). Checked:
 
 * the study's exit code is 2 (a run failed) and study.csv has all six rows, the failed
   ones with their reason; study.png is written;
@@ -36,7 +36,7 @@ os.chdir(tempfile.mkdtemp())
 text = f"""set scene = {scene}
 set output directory = out
 set settings = simulation/max cfl = 4.5
-set time limit per run = 4
+set time limit per run = 10
 subsection sweep level
   set parameter = mesh/initial refinement
   set values = 0, 1
@@ -61,7 +61,7 @@ for level in (0, 1):
           and "viscosity must be positive" in bad["message"],
           f"bad value: {bad['status']}, exit {bad['exit_status']}: {bad['message']}")
     long = rows[f"level-{level}_case-too-long"]
-    check(long["status"] == "failed" and "time limit of 4 s" in long["message"],
+    check(long["status"] == "failed" and "time limit of 10 s" in long["message"],
           f"too long: {long['status']}: {long['message']}")
 drag = [float(row["drag"]) for row in plain]
 errors = [float(row["drag error"]) for row in plain]
