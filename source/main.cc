@@ -104,8 +104,8 @@ int main(int argc, char **argv)
           print_usage();
           return 1;
         }
-      return riprap::run_study_file(arguments[1],
-                                    std::filesystem::canonical("/proc/self/exe").string());
+      return riprap::run_study_file(
+        arguments[1], std::filesystem::canonical("/proc/self/exe").string());
     }
 
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
