@@ -9,16 +9,16 @@
 #include <sstream>
 
 namespace riprap {
-  namespace {
-    std::string trim(const std::string &text)
-    {
-      const auto first = text.find_first_not_of(" \t\r");
-      if (first == std::string::npos)
-        return "";
-      const auto last = text.find_last_not_of(" \t\r");
-      return text.substr(first, last - first + 1);
-    }
+  std::string trim(const std::string &text)
+  {
+    const auto first = text.find_first_not_of(" \t\r");
+    if (first == std::string::npos)
+      return "";
+    const auto last = text.find_last_not_of(" \t\r");
+    return text.substr(first, last - first + 1);
+  }
 
+  namespace {
     // Collapse runs of blanks as ParameterHandler does when it matches names.
     std::string normalise_blanks(const std::string &text)
     {
@@ -99,6 +99,7 @@ namespace riprap {
     const std::function<void(dealii::ParameterHandler &, const std::set<std::string> &)>
       &declare)
   {
+    source_text = text;
     // First pass: where each key and subsection is, so that later checks can name
     // the line. Syntax errors are left to ParameterHandler, which reports them.
     std::map<unsigned int, std::string> key_at_line;
@@ -221,6 +222,11 @@ namespace riprap {
     return key_lines.count(key_path) > 0 ||
            std::find(override_keys.begin(), override_keys.end(), key_path) !=
              override_keys.end();
+  }
+
+  const std::string &ParameterFile::text() const
+  {
+    return source_text;
   }
 
   const std::vector<std::string> &ParameterFile::overrides() const

@@ -256,23 +256,17 @@ namespace riprap {
       }
     catch (const std::exception &error)
       {
-        // Not collective: the other ranks may not have failed at the same place.
-        write_summary("failed", failure_reason(error), {}, false);
+        summary.write_failure(outcome(""), error, control.output_directory, communicator);
         throw;
       }
   }
 
-  void DemScene::write_summary(const std::string                 &status,
-                               const std::string                 &message,
-                               const std::vector<QuantityResult> &results,
-                               const bool                         collective) const
+  RunOutcome DemScene::outcome(const std::string &status) const
   {
     RunOutcome outcome;
-    outcome.status     = status;
-    outcome.message    = message;
-    outcome.steps      = steps;
-    outcome.series     = series.get();
-    outcome.quantities = results;
+    outcome.status = status;
+    outcome.steps  = steps;
+    outcome.series = series.get();
     if (system)
       {
         const auto &spent = system->timings();
@@ -280,7 +274,7 @@ namespace riprap {
                              {"DEM: contacts", spent.contacts},
                              {"DEM: integration", spent.integration}};
       }
-    summary.write(outcome, control.output_directory, communicator, collective);
+    return outcome;
   }
 
   int DemScene::run_steps()
@@ -352,15 +346,11 @@ namespace riprap {
       {
         pcout << "  stopped (signal or 'interrupt after steps') at t = " << system->time()
               << "; resume with 'set resume = true'\n";
-        write_summary("stopped", "", {}, true);
+        summary.write(outcome("stopped"), control.output_directory, communicator, true);
         return 3;
       }
-    const auto         results = quantities.evaluate(*series);
-    std::ostringstream verdicts;
-    const int          exit_code = QuantitiesOfInterest::report(results, verdicts);
-    pcout << verdicts.str();
-    write_summary(exit_code == 0 ? "finished" : "outside tolerance", "", results, true);
-    return exit_code;
+    return summary.finish(
+      quantities, outcome(""), pcout, control.output_directory, communicator);
   }
 
   // The checkpoint: per rank, the particle state (every rank holds all clumps, but its

@@ -26,14 +26,6 @@ namespace riprap {
       return text;
     }
 
-    std::string file_hash(const std::string &file_name)
-    {
-      std::ifstream      in(file_name, std::ios::binary);
-      std::ostringstream bytes;
-      bytes << in.rdbuf();
-      return in ? sha256_hex(bytes.str()) : "";
-    }
-
     // min, mean (over the rows) and max of a column.
     std::string column_range(const std::vector<double> &values)
     {
@@ -72,20 +64,23 @@ namespace riprap {
     }
   } // namespace
 
-  std::string failure_reason(const std::exception &error)
-  {
-    const auto *deal_ii = dynamic_cast<const dealii::ExceptionBase *>(&error);
-    if (deal_ii == nullptr)
-      return error.what();
-    std::ostringstream info;
-    deal_ii->print_info(info);
-    // One line: deal.II wraps its messages.
-    std::string        reason, word;
-    std::istringstream words(info.str());
-    while (words >> word)
-      reason += (reason.empty() ? "" : " ") + word;
-    return reason;
-  }
+  namespace {
+    // The message of @p error without deal.II's frame (file, line, stack trace).
+    std::string failure_reason(const std::exception &error)
+    {
+      const auto *deal_ii = dynamic_cast<const dealii::ExceptionBase *>(&error);
+      if (deal_ii == nullptr)
+        return error.what();
+      std::ostringstream info;
+      deal_ii->print_info(info);
+      // One line: deal.II wraps its messages.
+      std::string        reason, word;
+      std::istringstream words(info.str());
+      while (words >> word)
+        reason += (reason.empty() ? "" : " ") + word;
+      return reason;
+    }
+  } // namespace
 
   RunSummary::RunSummary(const ParameterFile &file)
       : file(file)
@@ -130,7 +125,8 @@ namespace riprap {
 
     std::vector<std::pair<std::string, std::string>> members{
       {"scene", json_string(file.file_name())},
-      {"scene sha256", json_string(file_hash(file.file_name()))},
+      // Of the text the run read, even if the file has changed since.
+      {"scene sha256", json_string(sha256_hex(file.text()))},
       {"overrides", json_array(overrides, 2)},
       {"riprap version", json_string(version())},
       {"date", json_string(start_date)},
@@ -160,5 +156,30 @@ namespace riprap {
     // A run may fail before it made its output folder.
     std::filesystem::create_directories(directory);
     write_atomically(directory + "/summary.json", json_object(members) + "\n");
+  }
+
+  void RunSummary::write_failure(RunOutcome            outcome,
+                                 const std::exception &error,
+                                 const std::string    &directory,
+                                 const MPI_Comm        communicator) const
+  {
+    outcome.status  = "failed";
+    outcome.message = failure_reason(error);
+    write(outcome, directory, communicator, false);
+  }
+
+  int RunSummary::finish(const QuantitiesOfInterest &quantities,
+                         RunOutcome                  outcome,
+                         dealii::ConditionalOStream &out,
+                         const std::string          &directory,
+                         const MPI_Comm              communicator) const
+  {
+    outcome.quantities = quantities.evaluate(*outcome.series);
+    std::ostringstream verdicts;
+    const int exit_code = QuantitiesOfInterest::report(outcome.quantities, verdicts);
+    out << verdicts.str();
+    outcome.status = exit_code == 0 ? "finished" : "outside tolerance";
+    write(outcome, directory, communicator, true);
+    return exit_code;
   }
 } // namespace riprap

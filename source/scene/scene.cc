@@ -575,27 +575,21 @@ namespace riprap {
       }
     catch (const std::exception &error)
       {
-        // Not collective: the other ranks may not have failed at the same place.
-        write_summary("failed", failure_reason(error), {}, false);
+        summary.write_failure(outcome(""), error, control.output_directory, communicator);
         throw;
       }
   }
 
   template <int dim>
-  void Scene<dim>::write_summary(const std::string                 &status,
-                                 const std::string                 &message,
-                                 const std::vector<QuantityResult> &results,
-                                 const bool                         collective)
+  RunOutcome Scene<dim>::outcome(const std::string &status) const
   {
     RunOutcome outcome;
-    outcome.status     = status;
-    outcome.message    = message;
-    outcome.steps      = time_control.step_number();
-    outcome.series     = series.get();
-    outcome.quantities = results;
+    outcome.status = status;
+    outcome.steps  = time_control.step_number();
+    outcome.series = series.get();
     if (timer)
       outcome.sections = timer->get_summary_data(TimerOutput::total_wall_time);
-    summary.write(outcome, control.output_directory, communicator, collective);
+    return outcome;
   }
 
   template <int dim>
@@ -666,15 +660,11 @@ namespace riprap {
     timer->print_wall_time_statistics(communicator);
     if (stopped)
       {
-        write_summary("stopped", "", {}, true);
+        summary.write(outcome("stopped"), control.output_directory, communicator, true);
         return 3;
       }
-    const auto         results = quantities.evaluate(*series);
-    std::ostringstream verdicts;
-    const int          exit_code = QuantitiesOfInterest::report(results, verdicts);
-    pcout << verdicts.str();
-    write_summary(exit_code == 0 ? "finished" : "outside tolerance", "", results, true);
-    return exit_code;
+    return summary.finish(
+      quantities, outcome(""), pcout, control.output_directory, communicator);
   }
 
   template <int dim>

@@ -86,13 +86,6 @@ namespace riprap {
       return names;
     }
 
-    std::string trimmed(const std::string &text)
-    {
-      const auto first = text.find_first_not_of(" \t");
-      const auto last  = text.find_last_not_of(" \t");
-      return first == std::string::npos ? "" : text.substr(first, last - first + 1);
-    }
-
     std::string last_line(const std::string &file_name)
     {
       std::ifstream in(file_name);
@@ -185,7 +178,7 @@ namespace riprap {
     if (sweeps.empty())
       file.fail("", "the study has no 'subsection sweep <name>'");
     // Every run's scene must exist before the first starts.
-    make_members();
+    members = make_members();
   }
 
   void Study::parse_sweeps()
@@ -221,7 +214,7 @@ namespace riprap {
               file.fail(path + "/variants",
                         "'" + variant +
                           "' is not of the form '<label>: key = value; ...'");
-            sweep.labels.push_back(trimmed(variant.substr(0, colon)));
+            sweep.labels.push_back(trim(variant.substr(0, colon)));
             std::vector<std::string> settings;
             for (const auto &setting : split_list(variant.substr(colon + 1), ';'))
               {
@@ -274,7 +267,7 @@ namespace riprap {
 
   std::vector<Study::Member> Study::make_members() const
   {
-    std::vector<Member>       members;
+    std::vector<Member>       all;
     std::vector<unsigned int> choice(sweeps.size(), 0);
     while (true)
       {
@@ -298,8 +291,8 @@ namespace riprap {
                         at, mark.size(), sweeps[other].labels[choice[other]]);
                   }
                 const auto equals = setting.find('=');
-                if (trimmed(setting.substr(0, equals)) == scene_parameter)
-                  member.scene = trimmed(setting.substr(equals + 1));
+                if (trim(setting.substr(0, equals)) == scene_parameter)
+                  member.scene = trim(setting.substr(equals + 1));
                 else
                   member.overrides.push_back(setting);
               }
@@ -315,7 +308,7 @@ namespace riprap {
         member.directory = output_directory + "/runs/" + member.id;
         member.status    = "pending";
         member.overrides.push_back("output/directory = " + member.directory);
-        members.push_back(member);
+        all.push_back(member);
 
         // The next combination, the last sweep fastest.
         int s = static_cast<int>(sweeps.size()) - 1;
@@ -325,7 +318,7 @@ namespace riprap {
           else
             choice[s] = 0;
         if (s < 0)
-          return members;
+          return all;
       }
   }
 
@@ -365,7 +358,6 @@ namespace riprap {
            {"dofs_mean", "dofs|mean"},
            {"dofs_max", "dofs|max"},
            {"dimension", "dimension"},
-           {"final_time", "final time"},
            {"wall_time", "wall time"},
            {"core_seconds", "core seconds"}})
       if (const auto value = number_at(summary, path))
@@ -458,7 +450,7 @@ namespace riprap {
     std::cout << std::endl;
   }
 
-  void Study::add_orders(std::vector<Member> &members) const
+  void Study::add_orders()
   {
     const auto refinement =
       std::find_if(sweeps.begin(), sweeps.end(), [](const Sweep &sweep) {
@@ -496,7 +488,7 @@ namespace riprap {
       }
   }
 
-  std::vector<std::string> Study::quantity_names(const std::vector<Member> &members) const
+  std::vector<std::string> Study::quantity_names() const
   {
     std::vector<std::string> names;
     for (const auto &member : members)
@@ -506,9 +498,9 @@ namespace riprap {
     return names;
   }
 
-  void Study::write_table(const std::vector<Member> &members) const
+  void Study::write_table() const
   {
-    const auto                     names = quantity_names(members);
+    const auto                     names = quantity_names();
     std::ostringstream             table;
     const std::vector<std::string> figures{"steps",
                                            "cells_mean",
@@ -599,7 +591,6 @@ namespace riprap {
   int Study::run()
   {
     std::filesystem::create_directories(output_directory);
-    auto members = make_members();
     std::cout << "riprap study " << file.file_name() << ": " << members.size()
               << " runs on " << ranks << " rank(s) each, in " << output_directory << "\n";
     bool failed = false;
@@ -608,10 +599,10 @@ namespace riprap {
         run_member(members[i], i + 1, members.size());
         failed = failed || members[i].status == "failed";
         // The table after each run: a study stopped half-way still has its rows.
-        write_table(members);
+        write_table();
       }
-    add_orders(members);
-    write_table(members);
+    add_orders();
+    write_table();
     plot();
 
     std::cout << "  " << output_directory << "/study.csv";

@@ -1,7 +1,8 @@
 // Quantities of interest and what the run summary is made of: every post-processor on
 // signals whose answers are known (a shifted sine, a decay, a parabola), the errors a
 // bad definition gives, a quantity's acceptance and exit code, SHA-256 against
-// FIPS 180-2 test vectors, JSON escaping, and `--set` overrides of a parameter file.
+// the three examples of FIPS 180-2 and 1000 x 'a' as sha256sum gives it, JSON
+// escaping, and `--set` overrides of a parameter file.
 #include <riprap/core/input_error.h>
 #include <riprap/core/parameter_file.h>
 #include <riprap/core/sha256.h>

@@ -54,6 +54,9 @@ namespace riprap {
     /// Whether the file or an override sets the key (else its default holds).
     bool is_set(const std::string &key_path) const;
 
+    /// The text that was parsed (the file as it was read).
+    const std::string &text() const;
+
     /// The overrides as given, "path/key = value".
     const std::vector<std::string> &overrides() const;
 
@@ -70,6 +73,7 @@ namespace riprap {
     void apply_overrides();
 
     std::string                         name;
+    std::string                         source_text;
     mutable dealii::ParameterHandler    prm;
     std::map<std::string, unsigned int> key_lines;
     std::set<std::string>               opened_subsections;
@@ -100,6 +104,9 @@ namespace riprap {
    */
   std::vector<std::string> named_subsections(const std::set<std::string> &opened,
                                              const std::string           &prefix);
+
+  /// @p text without the blanks around it.
+  std::string trim(const std::string &text);
 
   /// Split "a, b, c" at @p separator and trim blanks around each piece.
   std::vector<std::string> split_list(const std::string &text, char separator);

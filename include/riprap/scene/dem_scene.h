@@ -38,16 +38,14 @@ namespace riprap {
     const CsvSeries           &time_series() const;
 
   private:
-    int  run_steps();
-    void write_summary(const std::string                 &status,
-                       const std::string                 &message,
-                       const std::vector<QuantityResult> &results,
-                       bool                               collective) const;
-    void add_csv_row(double wall_per_step);
-    void write_checkpoint();
-    void restart();
-    void write_points();
-    void print_progress(bool force);
+    int run_steps();
+    /// What the summary says of the run so far, with @p status.
+    RunOutcome outcome(const std::string &status) const;
+    void       add_csv_row(double wall_per_step);
+    void       write_checkpoint();
+    void       restart();
+    void       write_points();
+    void       print_progress(bool force);
 
     const ParameterFile                 &file;
     MPI_Comm                             communicator;

@@ -4,6 +4,7 @@
 #include <riprap/io/csv_series.h>
 #include <riprap/scene/quantities_of_interest.h>
 
+#include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/timer.h>
 
 #include <mpi.h>
@@ -29,10 +30,6 @@ namespace riprap {
     std::map<std::string, double> sections;
     std::vector<QuantityResult>   quantities;
   };
-
-  /// The message of @p error without deal.II's frame (file, line, stack trace): the
-  /// reason a run failed, for its summary.
-  std::string failure_reason(const std::exception &error);
 
   /**
    * summary.json in a run's output folder: the scene file and its SHA-256, the
@@ -62,6 +59,24 @@ namespace riprap {
                const std::string &directory,
                MPI_Comm           communicator,
                bool               collective) const;
+
+    /// A run that failed with @p error on this rank: the summary with its reason
+    /// (not collective).
+    void write_failure(RunOutcome            outcome,
+                       const std::exception &error,
+                       const std::string    &directory,
+                       MPI_Comm              communicator) const;
+
+    /**
+     * A run that reached its end: evaluate @p quantities over the outcome's series,
+     * print their verdicts on @p out, write the summary (finished, or outside
+     * tolerance). Collective; the run's exit code, 0 or 2.
+     */
+    int finish(const QuantitiesOfInterest &quantities,
+               RunOutcome                  outcome,
+               dealii::ConditionalOStream &out,
+               const std::string          &directory,
+               MPI_Comm                    communicator) const;
 
   private:
     const ParameterFile &file;

@@ -61,20 +61,18 @@ namespace riprap {
     const TimeControl     &time() const;
 
   private:
-    int  run_steps();
-    void write_summary(const std::string                 &status,
-                       const std::string                 &message,
-                       const std::vector<QuantityResult> &results,
-                       bool                               collective);
-    void parse_parameters(const ParameterFile &file);
-    void setup();
-    void restart();
-    void write_checkpoint();
-    void refine_mesh();
-    void write_fields();
-    void add_csv_row(
-      double                                                      wall_per_step,
-      const typename NavierStokesProjection<dim>::StepStatistics &statistics);
+    int run_steps();
+    /// What the summary says of the run so far, with @p status.
+    RunOutcome outcome(const std::string &status) const;
+    void       parse_parameters(const ParameterFile &file);
+    void       setup();
+    void       restart();
+    void       write_checkpoint();
+    void       refine_mesh();
+    void       write_fields();
+    void       add_csv_row(
+            double                                                      wall_per_step,
+            const typename NavierStokesProjection<dim>::StepStatistics &statistics);
     void print_progress(bool force);
 
     const ParameterFile                              &file;

@@ -70,10 +70,10 @@ namespace riprap {
     std::vector<Member> make_members() const;
     bool                read_summary(Member &member, bool only_if_current) const;
     void run_member(Member &member, unsigned int number, unsigned int count);
-    void add_orders(std::vector<Member> &members) const;
-    void write_table(const std::vector<Member> &members) const;
+    void add_orders();
+    void write_table() const;
     void plot() const;
-    std::vector<std::string> quantity_names(const std::vector<Member> &members) const;
+    std::vector<std::string> quantity_names() const;
 
     const ParameterFile     &file;
     std::string              executable;
@@ -85,6 +85,7 @@ namespace riprap {
     double                   time_limit = 0;
     std::vector<std::string> common_settings;
     std::vector<Sweep>       sweeps;
+    std::vector<Member>      members;
   };
 
   /// The executable's `study` command: read @p file_name, run the study; 1 on bad
