@@ -22,7 +22,7 @@ function(riprap_label_picked_up_tests)
   endforeach()
 endfunction()
 
-foreach(module core dem fluid two_phase study)
+foreach(module core dem fluid two_phase coupling study)
   add_subdirectory(${module})
 endforeach()
 

@@ -1669,6 +1669,37 @@ namespace riprap {
   }
 
   template <int dim>
+  void NavierStokesProjection<dim>::visit_fields(
+    const std::vector<typename Triangulation<dim>::active_cell_iterator> &cells,
+    const Quadrature<dim>                                                &quadrature,
+    const FieldVisitor                                                   &visit) const
+  {
+    FEValues<dim> fe_values(mapping,
+                            velocity_fe,
+                            quadrature,
+                            update_values | update_gradients | update_JxW_values |
+                              update_quadrature_points);
+    FEValues<dim> pressure_values(mapping, *pressure_fe, quadrature, update_values);
+    const FEValuesExtractors::Vector velocities(0);
+    PointFields                      fields;
+    fields.velocity.resize(quadrature.size());
+    fields.velocity_gradient.resize(quadrature.size());
+    fields.pressure.resize(quadrature.size());
+    for (const auto &cell : cells)
+      {
+        fe_values.reinit(typename DoFHandler<dim>::active_cell_iterator(
+          &triangulation, cell->level(), cell->index(), &velocity_dofs));
+        pressure_values.reinit(typename DoFHandler<dim>::active_cell_iterator(
+          &triangulation, cell->level(), cell->index(), &pressure_dofs));
+        fe_values[velocities].get_function_values(velocity_values, fields.velocity);
+        fe_values[velocities].get_function_gradients(velocity_values,
+                                                     fields.velocity_gradient);
+        pressure_values.get_function_values(pressure_old_ghosted, fields.pressure);
+        visit(cell, fe_values, fields);
+      }
+  }
+
+  template <int dim>
   double NavierStokesProjection<dim>::pressure_at(const Point<dim> &point) const
   {
     double value = 0, found = 0;

@@ -10,6 +10,7 @@
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/trilinos_precondition.h>
@@ -17,6 +18,7 @@
 #include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/lac/vector.h>
 
+#include <functional>
 #include <map>
 #include <memory>
 
@@ -122,6 +124,24 @@ namespace riprap {
     /// momentum equation tested with a function that is 1 on that boundary (more
     /// accurate than integrating the surface traction).
     dealii::Tensor<1, dim> boundary_force(dealii::types::boundary_id id) const;
+
+    /// The fields at the quadrature points of one cell (for the coupling's integrals).
+    struct PointFields
+    {
+      std::vector<dealii::Tensor<1, dim>> velocity;
+      std::vector<dealii::Tensor<2, dim>> velocity_gradient;
+      std::vector<double>                 pressure; ///< p_rgh
+    };
+    using FieldVisitor = std::function<void(
+      const typename dealii::Triangulation<dim>::active_cell_iterator &,
+      const dealii::FEValues<dim> &,
+      const PointFields &)>;
+    /// Call @p visit for each of @p cells (locally owned) with its FEValues on
+    /// @p quadrature (points and JxW) and u^n, grad u^n and p^n there.
+    void visit_fields(
+      const std::vector<typename dealii::Triangulation<dim>::active_cell_iterator> &cells,
+      const dealii::Quadrature<dim> &quadrature,
+      const FieldVisitor            &visit) const;
 
     /// Pressure at a point anywhere in the domain (collective).
     double pressure_at(const dealii::Point<dim> &point) const;

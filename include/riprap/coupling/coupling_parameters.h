@@ -1,0 +1,26 @@
+#pragma once
+
+#include <riprap/core/parameter_file.h>
+
+namespace riprap {
+  /// The `coupling` subsection: how clumps and fluid act on each other in a scene with
+  /// both a `fluid` and a `particles` subsection.
+  struct CouplingParameters
+  {
+    /// Which of the two integrals of the same quadrature data moves the clumps.
+    enum class Force
+    {
+      momentum_exchange, ///< the penalisation's momentum plus the inner fluid's
+      stress_divergence  ///< the paper's Eq. 19-20, -grad p + div tau over the solid
+    };
+
+    static void declare_parameters(dealii::ParameterHandler &prm);
+    void        parse_parameters(const ParameterFile &file);
+
+    Force        force           = Force::momentum_exchange;
+    unsigned int dem_substeps    = 0; ///< 0: as many as the DEM step needs
+    double       smoothing_cells = 1;
+    double       relaxation      = 0.99;
+    bool         correct_volumes = true;
+  };
+} // namespace riprap

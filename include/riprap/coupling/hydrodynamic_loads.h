@@ -1,0 +1,58 @@
+#pragma once
+
+#include <riprap/coupling/rigid_body_penalty.h>
+#include <riprap/coupling/solid_fraction.h>
+#include <riprap/fluid/navier_stokes_projection.h>
+
+#include <Eigen/Dense>
+
+#include <vector>
+
+namespace riprap {
+  /**
+   * The fluid's force and torque (about the centroid) on each clump, in two forms
+   * from the same quadrature data, summed over the ranks.
+   *
+   * Stress divergence (Shen et al. 2022, Eq. 19-20): F = int alpha_s (-grad p +
+   * div tau), by parts int (p I - tau) grad alpha_s, the smoothed surface traction,
+   * plus the buoyancy -rho_ref V g of the hydrostatic part that p_rgh leaves out.
+   *
+   * Momentum exchange: what the penalisation takes from the fluid, int kappa (u - u_s),
+   * plus the change of the momentum of the fluid inside the clump, d/dt int alpha_s
+   * rho u (from the fluid's own velocity, Kempe & Froehlich 2012, rather than the
+   * clump's, which keeps light clumps stable), less the body force the fluid inside
+   * carries, int alpha_s f, and the same -rho_ref V g. What the fluid loses the clump
+   * gains.
+   */
+  template <int dim>
+  class HydrodynamicLoads
+  {
+  public:
+    /// @p reference_density: the density whose hydrostatic pressure p_rgh leaves out.
+    HydrodynamicLoads(const SolidFraction<dim>      &solids,
+                      const RigidBodyPenalty<dim>   &penalty,
+                      const dealii::Quadrature<dim> &quadrature,
+                      const dealii::Tensor<1, dim>  &gravity,
+                      double                         reference_density);
+
+    /// After the fluid step that ended at @p time, of length @p dt (collective).
+    void compute(const NavierStokesProjection<dim> &flow, double time, double dt);
+
+    struct Loads
+    {
+      std::vector<Eigen::Vector3d> force, torque;
+    };
+    const Loads &momentum_exchange() const;
+    const Loads &stress_divergence() const;
+
+  private:
+    const SolidFraction<dim>     &solids;
+    const RigidBodyPenalty<dim>  &penalty;
+    const dealii::Quadrature<dim> quadrature;
+    const Eigen::Vector3d         gravity;
+    const double                  reference_density;
+    Loads                         exchange, stress;
+    /// int alpha_s rho u and int alpha_s rho r x u of each clump at the last step.
+    std::vector<Eigen::Vector3d> inner_momentum, inner_angular_momentum;
+  };
+} // namespace riprap

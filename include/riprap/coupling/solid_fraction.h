@@ -1,0 +1,126 @@
+#pragma once
+
+#include <riprap/dem/particle_system.h>
+
+#include <deal.II/base/quadrature.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/fe/mapping.h>
+#include <deal.II/grid/grid_tools_cache.h>
+#include <deal.II/lac/vector.h>
+
+#include <Eigen/Dense>
+#include <boost/signals2/connection.hpp>
+
+#include <vector>
+
+namespace riprap {
+  /// The smoothed Heaviside of the solid fraction: 0 for s <= -eps, 1 for s >= eps,
+  /// (1 + s/eps + sin(pi s/eps)/pi) / 2 between (continuous slope at both ends).
+  double smoothed_heaviside(double s, double eps);
+  /// Its derivative, (1 + cos(pi s/eps)) / (2 eps) for |s| < eps.
+  double smoothed_delta(double s, double eps);
+
+  /**
+   * The solid fraction 1 - alpha_f of every clump at the quadrature points of the fluid
+   * mesh: alpha_s = H_eps(-d), with d the signed distance to the union of the clump's
+   * sub-spheres, min_i (|x - c_i| - r_i), so that a point inside several sub-spheres of
+   * one clump counts once. eps is half the smoothing width times the edge of the cell
+   * the point lies in.
+   *
+   * Only cells near a clump are visited: each clump's bounding sphere (circumscribed
+   * radius plus the smoothing) is looked up in an R-tree of this rank's cell boxes, so
+   * the cost grows with the cells touched, not with cells times clumps.
+   *
+   * Smoothing a sphere's surface adds about 0.39 eps^2 / R^2 of its volume (the second
+   * moment of the smoothed delta), and the quadrature adds its own error: 0.6 % at 8
+   * cells per diameter, which a density ratio of 1.01 turns into 60 % of the net
+   * weight. With the volume correction each clump's distance is offset by delta, one
+   * Newton step per update on V(delta) = V_clump with dV/ddelta the integral of
+   * |grad alpha_s|, so that the integral of alpha_s over the quadrature the fluid uses
+   * equals the clump's volume, and buoyancy and the fluid inside agree with the DEM's
+   * mass.
+   */
+  template <int dim>
+  class SolidFraction
+  {
+  public:
+    using CellIterator = typename dealii::Triangulation<dim>::active_cell_iterator;
+
+    /// One clump's part at one point.
+    struct Share
+    {
+      unsigned int           clump;
+      double                 fraction;
+      dealii::Tensor<1, dim> gradient;
+    };
+
+    /// @p quadrature is the one the fluid assembles with.
+    SolidFraction(const dealii::parallel::distributed::Triangulation<dim> &triangulation,
+                  const dealii::Mapping<dim>                              &mapping,
+                  const dealii::Quadrature<dim>                           &quadrature,
+                  double smoothing_cells,
+                  bool   correct_volumes);
+
+    /// Find the cells near every clump at its current position and, with the volume
+    /// correction, update the offsets (collective).
+    void update(const dem::ParticleSystem &particles);
+
+    /// The cells of this rank near a clump, as found by the last update().
+    const std::vector<CellIterator> &cells() const;
+    bool                             near_clump(const CellIterator &cell) const;
+
+    /// The parts of the clumps near @p cell at @p points, one list per point holding
+    /// the clumps whose fraction is positive there.
+    void evaluate(const CellIterator                    &cell,
+                  const std::vector<dealii::Point<dim>> &points,
+                  std::vector<std::vector<Share>>       &shares) const;
+
+    /// U + omega x (x - X) of @p clump at @p point.
+    dealii::Tensor<1, dim> rigid_velocity(unsigned int              clump,
+                                          const dealii::Point<dim> &point) const;
+    /// The centroid of @p clump.
+    dealii::Point<dim> centroid(unsigned int clump) const;
+    unsigned int       n_clumps() const;
+
+    /// The integral of each clump's fraction at the last update, over all ranks, and
+    /// the volume of the clump.
+    const std::vector<double> &integrated_volumes() const;
+    const std::vector<double> &clump_volumes() const;
+
+    /// The cell averages of the total solid fraction (capped at 1), per active cell.
+    void cell_averages(dealii::Vector<float> &averages) const;
+
+  private:
+    /// The signed distance to @p clump's surface and its gradient at @p x.
+    double distance(unsigned int           clump,
+                    const Eigen::Vector3d &x,
+                    Eigen::Vector3d       &normal) const;
+    double cell_epsilon(const CellIterator &cell) const;
+    /// The integrals of alpha_s and |grad alpha_s| of each clump at the offsets.
+    void integrate(std::vector<double> &volumes, std::vector<double> &areas) const;
+
+    const dealii::parallel::distributed::Triangulation<dim> &triangulation;
+    const dealii::Mapping<dim>                              &mapping;
+    const dealii::Quadrature<dim>                            quadrature;
+    const double                                             smoothing_cells;
+    const bool                                               correct_volumes;
+    dealii::GridTools::Cache<dim>                            cache;
+    boost::signals2::scoped_connection                       mesh_connection;
+    bool                                                     mesh_changed = true;
+    double                                                   largest_edge = 0;
+
+    // The clumps as the last update saw them.
+    std::vector<Eigen::Vector3d> clump_position, clump_velocity, clump_omega;
+    std::vector<double>          bounding_radius;
+    std::vector<double>          offset;
+    std::vector<double>          volume, integrated;
+    std::vector<unsigned int> first_sphere; // spheres of clump k: [first[k], first[k+1])
+    std::vector<Eigen::Vector3d> sphere_centre;
+    std::vector<double>          sphere_radius;
+
+    std::vector<CellIterator>              near_cells;
+    std::vector<std::vector<unsigned int>> clumps_of_near_cell;
+    std::vector<int>                       slot_of_cell; // by active cell index, -1: none
+  };
+} // namespace riprap

@@ -1,0 +1,332 @@
+#include <riprap/coupling/solid_fraction.h>
+
+#include <deal.II/base/bounding_box.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/fe/fe_nothing.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/numerics/rtree.h>
+
+#include <boost/geometry/index/rtree.hpp>
+
+#include <cmath>
+#include <limits>
+
+namespace riprap {
+  double smoothed_heaviside(const double s, const double eps)
+  {
+    if (s <= -eps)
+      return 0;
+    if (s >= eps)
+      return 1;
+    return 0.5 * (1 + s / eps + std::sin(M_PI * s / eps) / M_PI);
+  }
+
+  double smoothed_delta(const double s, const double eps)
+  {
+    if (std::abs(s) >= eps)
+      return 0;
+    return 0.5 * (1 + std::cos(M_PI * s / eps)) / eps;
+  }
+
+  namespace {
+    template <int dim>
+    Eigen::Vector3d to_eigen(const dealii::Point<dim> &point)
+    {
+      Eigen::Vector3d x = Eigen::Vector3d::Zero();
+      for (unsigned int d = 0; d < dim; ++d)
+        x[d] = point[d];
+      return x;
+    }
+
+    template <int dim>
+    dealii::Tensor<1, dim> to_tensor(const Eigen::Vector3d &x)
+    {
+      dealii::Tensor<1, dim> t;
+      for (unsigned int d = 0; d < dim; ++d)
+        t[d] = x[d];
+      return t;
+    }
+  } // namespace
+
+  template <int dim>
+  SolidFraction<dim>::SolidFraction(
+    const dealii::parallel::distributed::Triangulation<dim> &triangulation,
+    const dealii::Mapping<dim>                              &mapping,
+    const dealii::Quadrature<dim>                           &quadrature,
+    const double                                             smoothing_cells,
+    const bool                                               correct_volumes)
+      : triangulation(triangulation)
+      , mapping(mapping)
+      , quadrature(quadrature)
+      , smoothing_cells(smoothing_cells)
+      , correct_volumes(correct_volumes)
+      , cache(triangulation, mapping)
+  {
+    mesh_connection = triangulation.signals.any_change.connect([this]() {
+      mesh_changed = true;
+    });
+  }
+
+  template <int dim>
+  double SolidFraction<dim>::cell_epsilon(const CellIterator &cell) const
+  {
+    return 0.5 * smoothing_cells * std::pow(cell->measure(), 1.0 / dim);
+  }
+
+  template <int dim>
+  double SolidFraction<dim>::distance(const unsigned int     clump,
+                                      const Eigen::Vector3d &x,
+                                      Eigen::Vector3d       &normal) const
+  {
+    double nearest = std::numeric_limits<double>::max();
+    for (unsigned int s = first_sphere[clump]; s < first_sphere[clump + 1]; ++s)
+      {
+        const Eigen::Vector3d r      = x - sphere_centre[s];
+        const double          length = r.norm();
+        const double          d      = length - sphere_radius[s];
+        if (d < nearest)
+          {
+            nearest = d;
+            normal  = length > 0 ? Eigen::Vector3d(r / length) : Eigen::Vector3d::Zero();
+          }
+      }
+    return nearest - offset[clump];
+  }
+
+  template <int dim>
+  void SolidFraction<dim>::update(const dem::ParticleSystem &particles)
+  {
+    const auto        &clumps    = particles.clumps();
+    const unsigned int n         = clumps.size();
+    const bool         new_clump = n != clump_position.size();
+    clump_position.resize(n);
+    clump_velocity.resize(n);
+    clump_omega.resize(n);
+    bounding_radius.resize(n);
+    offset.resize(n, 0.0);
+    volume.resize(n);
+    for (unsigned int k = 0; k < n; ++k)
+      {
+        clump_position[k]  = clumps[k].position;
+        clump_velocity[k]  = clumps[k].velocity;
+        clump_omega[k]     = clumps[k].angular_velocity;
+        const auto &type   = particles.type(clumps[k].type);
+        bounding_radius[k] = type.circumscribed_radius;
+        volume[k]          = type.volume;
+      }
+    sphere_centre = particles.sphere_positions();
+    sphere_radius = particles.sphere_radii();
+    first_sphere.assign(n + 1, 0);
+    for (const unsigned int c : particles.sphere_clumps())
+      ++first_sphere[c + 1];
+    for (unsigned int k = 0; k < n; ++k)
+      first_sphere[k + 1] += first_sphere[k];
+
+    if (mesh_changed)
+      {
+        slot_of_cell.assign(triangulation.n_active_cells(), -1);
+        largest_edge = 0;
+        for (const auto &cell : triangulation.active_cell_iterators())
+          if (cell->is_locally_owned())
+            largest_edge = std::max(largest_edge, std::pow(cell->measure(), 1.0 / dim));
+        largest_edge =
+          dealii::Utilities::MPI::max(largest_edge, triangulation.get_communicator());
+        mesh_changed = false;
+      }
+    else
+      for (const auto &cell : near_cells)
+        slot_of_cell[cell->active_cell_index()] = -1;
+    near_cells.clear();
+    clumps_of_near_cell.clear();
+
+    // A cell is near a clump when its box comes within the clump's bounding radius plus
+    // the cell's own smoothing; the tree is asked with the largest smoothing of all.
+    const auto &tree = cache.get_locally_owned_cell_bounding_boxes_rtree();
+    std::vector<std::pair<dealii::BoundingBox<dim>, CellIterator>> found;
+    for (unsigned int k = 0; k < n; ++k)
+      {
+        const double       reach  = bounding_radius[k] + std::max(offset[k], 0.0);
+        const double       margin = reach + 0.5 * smoothing_cells * largest_edge;
+        dealii::Point<dim> low, high;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            low[d]  = clump_position[k][d] - margin;
+            high[d] = clump_position[k][d] + margin;
+          }
+        found.clear();
+        tree.query(boost::geometry::index::intersects(
+                     dealii::BoundingBox<dim>(std::make_pair(low, high))),
+                   std::back_inserter(found));
+        for (const auto &[box, cell] : found)
+          {
+            // The distance from the centroid to the box.
+            double squared = 0;
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                const double below = box.lower_bound(d) - clump_position[k][d];
+                const double above = clump_position[k][d] - box.upper_bound(d);
+                const double gap   = std::max({below, above, 0.0});
+                squared += gap * gap;
+              }
+            if (std::sqrt(squared) > reach + cell_epsilon(cell))
+              continue;
+            int &slot = slot_of_cell[cell->active_cell_index()];
+            if (slot < 0)
+              {
+                slot = near_cells.size();
+                near_cells.push_back(cell);
+                clumps_of_near_cell.emplace_back();
+              }
+            clumps_of_near_cell[slot].push_back(k);
+          }
+      }
+
+    std::vector<double> areas;
+    integrate(integrated, areas);
+    if (!correct_volumes)
+      return;
+    // A new clump starts from no offset and takes a few steps; a moving one, whose
+    // offset changes little from step to step, one.
+    const unsigned int newton_steps = new_clump ? 4 : 1;
+    for (unsigned int step = 0; step < newton_steps; ++step)
+      {
+        for (unsigned int k = 0; k < n; ++k)
+          if (areas[k] > 0)
+            offset[k] += (volume[k] - integrated[k]) / areas[k];
+        integrate(integrated, areas);
+      }
+  }
+
+  template <int dim>
+  void SolidFraction<dim>::integrate(std::vector<double> &volumes,
+                                     std::vector<double> &areas) const
+  {
+    const unsigned int n = clump_position.size();
+    volumes.assign(n, 0.0);
+    areas.assign(n, 0.0);
+    const dealii::FE_Nothing<dim> nothing;
+    dealii::FEValues<dim>         geometry(mapping,
+                                   nothing,
+                                   quadrature,
+                                   dealii::update_quadrature_points |
+                                     dealii::update_JxW_values);
+    Eigen::Vector3d               normal;
+    for (unsigned int slot = 0; slot < near_cells.size(); ++slot)
+      {
+        const auto &cell = near_cells[slot];
+        geometry.reinit(cell);
+        const double eps = cell_epsilon(cell);
+        for (const unsigned int k : clumps_of_near_cell[slot])
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+            {
+              const double s =
+                -distance(k, to_eigen(geometry.quadrature_point(q)), normal);
+              volumes[k] += smoothed_heaviside(s, eps) * geometry.JxW(q);
+              areas[k] += smoothed_delta(s, eps) * geometry.JxW(q);
+            }
+      }
+    const MPI_Comm communicator = triangulation.get_communicator();
+    dealii::Utilities::MPI::sum(volumes, communicator, volumes);
+    dealii::Utilities::MPI::sum(areas, communicator, areas);
+  }
+
+  template <int dim>
+  const std::vector<typename SolidFraction<dim>::CellIterator>
+    &SolidFraction<dim>::cells() const
+  {
+    return near_cells;
+  }
+
+  template <int dim>
+  bool SolidFraction<dim>::near_clump(const CellIterator &cell) const
+  {
+    const unsigned int index = cell->active_cell_index();
+    return index < slot_of_cell.size() && slot_of_cell[index] >= 0;
+  }
+
+  template <int dim>
+  void SolidFraction<dim>::evaluate(const CellIterator                    &cell,
+                                    const std::vector<dealii::Point<dim>> &points,
+                                    std::vector<std::vector<Share>>       &shares) const
+  {
+    shares.resize(points.size());
+    for (auto &list : shares)
+      list.clear();
+    if (!near_clump(cell))
+      return;
+    const double    eps = cell_epsilon(cell);
+    Eigen::Vector3d normal;
+    for (const unsigned int k :
+         clumps_of_near_cell[slot_of_cell[cell->active_cell_index()]])
+      for (unsigned int q = 0; q < points.size(); ++q)
+        {
+          const double s        = -distance(k, to_eigen(points[q]), normal);
+          const double fraction = smoothed_heaviside(s, eps);
+          if (fraction > 0)
+            shares[q].push_back(
+              {k, fraction, -smoothed_delta(s, eps) * to_tensor<dim>(normal)});
+        }
+  }
+
+  template <int dim>
+  dealii::Tensor<1, dim> SolidFraction<dim>::rigid_velocity(
+    const unsigned int clump, const dealii::Point<dim> &point) const
+  {
+    const Eigen::Vector3d r = to_eigen(point) - clump_position[clump];
+    return to_tensor<dim>(clump_velocity[clump] + clump_omega[clump].cross(r));
+  }
+
+  template <int dim>
+  dealii::Point<dim> SolidFraction<dim>::centroid(const unsigned int clump) const
+  {
+    return dealii::Point<dim>(to_tensor<dim>(clump_position[clump]));
+  }
+
+  template <int dim>
+  unsigned int SolidFraction<dim>::n_clumps() const
+  {
+    return clump_position.size();
+  }
+
+  template <int dim>
+  const std::vector<double> &SolidFraction<dim>::integrated_volumes() const
+  {
+    return integrated;
+  }
+
+  template <int dim>
+  const std::vector<double> &SolidFraction<dim>::clump_volumes() const
+  {
+    return volume;
+  }
+
+  template <int dim>
+  void SolidFraction<dim>::cell_averages(dealii::Vector<float> &averages) const
+  {
+    averages.reinit(triangulation.n_active_cells());
+    const dealii::FE_Nothing<dim>   nothing;
+    dealii::FEValues<dim>           geometry(mapping,
+                                   nothing,
+                                   quadrature,
+                                   dealii::update_quadrature_points |
+                                     dealii::update_JxW_values);
+    std::vector<std::vector<Share>> shares;
+    for (const auto &cell : near_cells)
+      {
+        geometry.reinit(cell);
+        evaluate(cell, geometry.get_quadrature_points(), shares);
+        double sum = 0;
+        for (unsigned int q = 0; q < quadrature.size(); ++q)
+          {
+            double fraction = 0;
+            for (const auto &share : shares[q])
+              fraction += share.fraction;
+            sum += std::min(fraction, 1.0) * geometry.JxW(q);
+          }
+        averages[cell->active_cell_index()] = sum / cell->measure();
+      }
+  }
+
+  template class SolidFraction<2>;
+  template class SolidFraction<3>;
+} // namespace riprap

@@ -1,0 +1,2 @@
+deal_ii_pickup_tests()
+riprap_label_picked_up_tests()
