@@ -30,14 +30,31 @@ namespace riprap {
       "0.99",
       Double(0, 0.999999),
       "c_v: the share of the difference between the fluid's and the clump's velocity "
-      "that one momentum step removes where the solid fraction is 1; the penalisation "
-      "is kappa = alpha_s rho c_v / ((1 - c_v) dt).");
+      "that one momentum step removes where the solid fraction alpha_s is 1 (c_v "
+      "alpha_s where it is less); the penalisation is kappa = (rho / dt) c_v alpha_s "
+      "/ (1 - c_v alpha_s).");
+    prm.declare_entry(
+      "added mass coefficient",
+      "1",
+      Double(0),
+      "C_V of the virtual mass that keeps light clumps stable (Schwarz, Kempe & "
+      "Froehlich 2015): the DEM moves each clump with its mass plus C_V rho_f V and "
+      "adds C_V rho_f V times its acceleration of the last fluid step to the fluid's "
+      "force (likewise for rotation with C_V rho_f / rho_p times its largest principal "
+      "moment); rho_f the densest fluid. 0: none.");
     prm.declare_entry("volume correction",
                       "true",
                       Bool(),
                       "Offset each clump's surface so that its solid fraction, "
                       "integrated with the fluid's quadrature, has the clump's volume "
                       "(the smoothing alone adds about 0.6 % at 8 cells per diameter).");
+    prm.declare_entry("time series clumps",
+                      "10",
+                      Integer(0),
+                      "The first this many clumps each have columns in the CSV "
+                      "(clump_<k>_position_x, ..._velocity_, ..._angular_velocity_, "
+                      "..._exchange_force_, ..._stress_force_, ..._exchange_torque_, "
+                      "..._stress_torque_).");
   }
 
   void CouplingParameters::parse_parameters(const ParameterFile &file)
@@ -50,6 +67,8 @@ namespace riprap {
     smoothing_cells = prm.get_double("smoothing width");
     relaxation      = prm.get_double("penalty relaxation");
     correct_volumes = prm.get_bool("volume correction");
+    time_series_clumps = prm.get_integer("time series clumps");
+    added_mass         = prm.get_double("added mass coefficient");
     if (relaxation <= 0)
       file.fail("coupling/penalty relaxation", "must be above 0");
   }

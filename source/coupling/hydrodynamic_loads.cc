@@ -88,11 +88,11 @@ namespace riprap {
             const Eigen::Vector3d body_force = to_eigen(values.body_force[q]);
             for (const auto &share : shares[q])
               {
-                const unsigned int           k = share.clump;
-                const Eigen::Vector3d        r = to_eigen(points[q] - solids.centroid(k));
-                const dealii::Tensor<1, dim> traction =
-                  fields.pressure[q] * share.gradient - tau * share.gradient;
-                const Eigen::Vector3d t = to_eigen(traction) * JxW;
+                const unsigned int    k = share.clump;
+                const Eigen::Vector3d r = to_eigen(points[q] - solids.centroid(k));
+                const Eigen::Vector3d t =
+                  to_eigen(fields.pressure[q] * share.gradient - tau * share.gradient) *
+                  JxW;
                 stress.force[k] += t;
                 stress.torque[k] += r.cross(t);
 
@@ -121,17 +121,14 @@ namespace riprap {
                    flow.velocity_dof_handler().get_communicator());
 
     // The hydrostatic pressure of rho_ref: -rho_ref g int alpha_s, and its torque
-    // -rho_ref int alpha_s r x g.
-    const bool has_history = inner_momentum.size() == n;
+    // -rho_ref int alpha_s r x g; the change of the inner momentum.
+    const bool has_history = inner_momentum.size() == n && dt > 0;
     for (unsigned int k = 0; k < n; ++k)
       {
-        const Eigen::Vector3d buoyancy = -reference_density * volumes[k][0] * gravity;
-        const Eigen::Vector3d buoyancy_torque =
-          -reference_density * moment[k].cross(gravity);
         for (Loads *loads : {&exchange, &stress})
           {
-            loads->force[k] += buoyancy;
-            loads->torque[k] += buoyancy_torque;
+            loads->force[k] -= reference_density * volumes[k][0] * gravity;
+            loads->torque[k] -= reference_density * moment[k].cross(gravity);
           }
         if (has_history)
           {
@@ -159,6 +156,44 @@ namespace riprap {
   HydrodynamicLoads<dim>::stress_divergence() const
   {
     return stress;
+  }
+
+  template <int dim>
+  std::vector<double> HydrodynamicLoads<dim>::history() const
+  {
+    std::vector<double> values;
+    for (const auto *list : {&exchange.force,
+                             &exchange.torque,
+                             &stress.force,
+                             &stress.torque,
+                             &inner_momentum,
+                             &inner_angular_momentum})
+      for (const auto &v : *list)
+        values.insert(values.end(), {v[0], v[1], v[2]});
+    return values;
+  }
+
+  template <int dim>
+  void HydrodynamicLoads<dim>::restore_history(const std::vector<double> &values)
+  {
+    const unsigned int n = values.size() / 18;
+    AssertThrow(values.size() == 18 * n,
+                dealii::ExcMessage("the checkpoint's clump loads are incomplete"));
+    unsigned int i = 0;
+    for (auto *list : {&exchange.force,
+                       &exchange.torque,
+                       &stress.force,
+                       &stress.torque,
+                       &inner_momentum,
+                       &inner_angular_momentum})
+      {
+        list->resize(n);
+        for (auto &v : *list)
+          {
+            v = Eigen::Vector3d(values[i], values[i + 1], values[i + 2]);
+            i += 3;
+          }
+      }
   }
 
   template class HydrodynamicLoads<2>;

@@ -14,13 +14,7 @@ namespace riprap {
   template <int dim>
   void RigidBodyPenalty<dim>::set_time_step(const double dt)
   {
-    penalty_rate = relaxation / ((1 - relaxation) * dt);
-  }
-
-  template <int dim>
-  double RigidBodyPenalty<dim>::rate() const
-  {
-    return penalty_rate;
+    step_rate = 1 / dt;
   }
 
   template <int dim>
@@ -46,7 +40,8 @@ namespace riprap {
           }
         if (fraction == 0)
           continue;
-        values.penalty[q] = std::min(fraction, 1.0) * values.density[q] * penalty_rate;
+        const double blend         = relaxation * std::min(fraction, 1.0);
+        values.penalty[q]          = values.density[q] * step_rate * blend / (1 - blend);
         values.penalty_velocity[q] = velocity / fraction;
       }
   }

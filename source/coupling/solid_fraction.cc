@@ -46,6 +46,34 @@ namespace riprap {
         t[d] = x[d];
       return t;
     }
+
+    /// The distance from @p x to the nearest point of @p box (0 inside).
+    template <int dim>
+    double distance_to_box(const Eigen::Vector3d &x, const dealii::BoundingBox<dim> &box)
+    {
+      double squared = 0;
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          const double gap =
+            std::max({box.lower_bound(d) - x[d], x[d] - box.upper_bound(d), 0.0});
+          squared += gap * gap;
+        }
+      return std::sqrt(squared);
+    }
+
+    /// The distance from @p x to the farthest corner of @p box.
+    template <int dim>
+    double farthest_in_box(const Eigen::Vector3d &x, const dealii::BoundingBox<dim> &box)
+    {
+      double squared = 0;
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          const double gap = std::max(std::abs(box.lower_bound(d) - x[d]),
+                                      std::abs(box.upper_bound(d) - x[d]));
+          squared += gap * gap;
+        }
+      return std::sqrt(squared);
+    }
   } // namespace
 
   template <int dim>
@@ -96,9 +124,8 @@ namespace riprap {
   template <int dim>
   void SolidFraction<dim>::update(const dem::ParticleSystem &particles)
   {
-    const auto        &clumps    = particles.clumps();
-    const unsigned int n         = clumps.size();
-    const bool         new_clump = n != clump_position.size();
+    const auto        &clumps = particles.clumps();
+    const unsigned int n      = clumps.size();
     clump_position.resize(n);
     clump_velocity.resize(n);
     clump_omega.resize(n);
@@ -139,36 +166,15 @@ namespace riprap {
     near_cells.clear();
     clumps_of_near_cell.clear();
 
-    // A cell is near a clump when its box comes within the clump's bounding radius plus
-    // the cell's own smoothing; the tree is asked with the largest smoothing of all.
-    const auto &tree = cache.get_locally_owned_cell_bounding_boxes_rtree();
-    std::vector<std::pair<dealii::BoundingBox<dim>, CellIterator>> found;
     for (unsigned int k = 0; k < n; ++k)
       {
-        const double       reach  = bounding_radius[k] + std::max(offset[k], 0.0);
-        const double       margin = reach + 0.5 * smoothing_cells * largest_edge;
-        dealii::Point<dim> low, high;
-        for (unsigned int d = 0; d < dim; ++d)
-          {
-            low[d]  = clump_position[k][d] - margin;
-            high[d] = clump_position[k][d] + margin;
-          }
-        found.clear();
-        tree.query(boost::geometry::index::intersects(
-                     dealii::BoundingBox<dim>(std::make_pair(low, high))),
-                   std::back_inserter(found));
+        const double reach = bounding_radius[k] + std::max(offset[k], 0.0);
+        const auto found = cells_around(k, reach + 0.5 * smoothing_cells * largest_edge);
+        // A cell is near a clump when its box comes within the clump's bounding radius
+        // plus the cell's own smoothing; the tree was asked with the largest smoothing.
         for (const auto &[box, cell] : found)
           {
-            // The distance from the centroid to the box.
-            double squared = 0;
-            for (unsigned int d = 0; d < dim; ++d)
-              {
-                const double below = box.lower_bound(d) - clump_position[k][d];
-                const double above = clump_position[k][d] - box.upper_bound(d);
-                const double gap   = std::max({below, above, 0.0});
-                squared += gap * gap;
-              }
-            if (std::sqrt(squared) > reach + cell_epsilon(cell))
+            if (distance_to_box(clump_position[k], box) > reach + cell_epsilon(cell))
               continue;
             int &slot = slot_of_cell[cell->active_cell_index()];
             if (slot < 0)
@@ -185,15 +191,71 @@ namespace riprap {
     integrate(integrated, areas);
     if (!correct_volumes)
       return;
-    // A new clump starts from no offset and takes a few steps; a moving one, whose
-    // offset changes little from step to step, one.
-    const unsigned int newton_steps = new_clump ? 4 : 1;
-    for (unsigned int step = 0; step < newton_steps; ++step)
+    // Newton steps until every clump's volume holds to 1e-12: from no offset a new
+    // clump takes about four, a clump that moved by a fraction of a cell one.
+    const auto converged = [&]() {
+      for (unsigned int k = 0; k < n; ++k)
+        if (std::abs(integrated[k] - volume[k]) > 1e-12 * volume[k])
+          return false;
+      return true;
+    };
+    for (unsigned int step = 0; step < 8 && !converged(); ++step)
       {
         for (unsigned int k = 0; k < n; ++k)
           if (areas[k] > 0)
             offset[k] += (volume[k] - integrated[k]) / areas[k];
         integrate(integrated, areas);
+      }
+  }
+
+  template <int dim>
+  std::vector<
+    std::pair<dealii::BoundingBox<dim>, typename SolidFraction<dim>::CellIterator>>
+  SolidFraction<dim>::cells_around(const unsigned int clump, const double margin) const
+  {
+    dealii::Point<dim> low, high;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        low[d]  = clump_position[clump][d] - margin;
+        high[d] = clump_position[clump][d] + margin;
+      }
+    std::vector<std::pair<dealii::BoundingBox<dim>, CellIterator>> found;
+    cache.get_locally_owned_cell_bounding_boxes_rtree().query(
+      boost::geometry::index::intersects(
+        dealii::BoundingBox<dim>(std::make_pair(low, high))),
+      std::back_inserter(found));
+    return found;
+  }
+
+  template <int dim>
+  void SolidFraction<dim>::surface_band(const unsigned int     cells,
+                                        const unsigned int     level,
+                                        const double           lookahead,
+                                        dealii::Vector<float> &band) const
+  {
+    band.reinit(triangulation.n_active_cells());
+    for (unsigned int k = 0; k < clump_position.size(); ++k)
+      {
+        const double travel = lookahead * (clump_velocity[k].norm() +
+                                           clump_omega[k].norm() * bounding_radius[k]);
+        const double reach  = bounding_radius[k] + std::abs(offset[k]) + travel;
+        for (const auto &[box, cell] : cells_around(k, reach + cells * largest_edge))
+          {
+            const double finest =
+              cell->minimum_vertex_distance() /
+              std::pow(2.0, std::max(0, static_cast<int>(level) - cell->level()));
+            const double width = cells * finest + travel + std::abs(offset[k]);
+            bool         near = false, inside = false;
+            for (unsigned int s = first_sphere[k]; s < first_sphere[k + 1]; ++s)
+              {
+                near = near ||
+                       distance_to_box(sphere_centre[s], box) - sphere_radius[s] <= width;
+                inside = inside || farthest_in_box(sphere_centre[s], box) <
+                                     sphere_radius[s] - width;
+              }
+            if (near && !inside)
+              band[cell->active_cell_index()] = 1;
+          }
       }
   }
 

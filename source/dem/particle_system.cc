@@ -137,6 +137,8 @@ namespace riprap::dem {
     c.contact_force = c.contact_torque = Eigen::Vector3d::Zero();
     c.external_force = c.external_torque = Eigen::Vector3d::Zero();
     clump_list.push_back(c);
+    added_mass.push_back(0);
+    added_moment.push_back(0);
     prescribed.emplace_back();
     clump_is_free.push_back(motion == Motion::free);
     for (unsigned int k = 0; k < t.body_spheres.size(); ++k)
@@ -187,20 +189,45 @@ namespace riprap::dem {
       }
   }
 
-  void ParticleSystem::update_angular_velocity(Clump &clump) const
+  void ParticleSystem::set_added_inertia(const unsigned int clump,
+                                         const double       mass,
+                                         const double       moment)
   {
+    added_mass[clump]   = mass;
+    added_moment[clump] = moment;
+    // The angular velocity stays; the angular momentum the integrator carries is that
+    // of the moments with the added one.
+    Clump                &c        = clump_list[clump];
+    const Eigen::Matrix3d rotation = c.orientation.toRotationMatrix();
+    c.angular_momentum = rotation * moments_of(clump).cwiseProduct(rotation.transpose() *
+                                                                   c.angular_velocity);
+  }
+
+  double ParticleSystem::mass_of(const unsigned int clump) const
+  {
+    return types[clump_list[clump].type].mass + added_mass[clump];
+  }
+
+  Eigen::Vector3d ParticleSystem::moments_of(const unsigned int clump) const
+  {
+    return types[clump_list[clump].type].principal_moments +
+           Eigen::Vector3d::Constant(added_moment[clump]);
+  }
+
+  void ParticleSystem::update_angular_velocity(const unsigned int c)
+  {
+    Clump &clump = clump_list[c];
     if (clump.motion != Motion::free)
       return;
-    const ClumpType &t = types[clump.type];
-    if (t.isotropic)
+    const Eigen::Vector3d moments = moments_of(c);
+    if (types[clump.type].isotropic)
       {
-        clump.angular_velocity = clump.angular_momentum / t.principal_moments[0];
+        clump.angular_velocity = clump.angular_momentum / moments[0];
         return;
       }
     const Eigen::Matrix3d rotation = clump.orientation.toRotationMatrix();
     clump.angular_velocity =
-      rotation *
-      (rotation.transpose() * clump.angular_momentum).cwiseQuotient(t.principal_moments);
+      rotation * (rotation.transpose() * clump.angular_momentum).cwiseQuotient(moments);
   }
 
   void ParticleSystem::compute_forces()
@@ -323,12 +350,15 @@ namespace riprap::dem {
 
   void ParticleSystem::kick(const double half_dt)
   {
-    for (auto &clump : clump_list)
-      if (clump.motion == Motion::free)
+    for (std::size_t c = 0; c < clump_list.size(); ++c)
+      if (Clump &clump = clump_list[c]; clump.motion == Motion::free)
         {
-          const double mass = types[clump.type].mass;
+          // Gravity weighs the clump's own mass; an added mass only slows the response.
+          const double own_mass = types[clump.type].mass;
+          const double mass     = mass_of(c);
           clump.velocity +=
-            half_dt * ((clump.contact_force + clump.external_force) / mass + gravity);
+            half_dt * ((clump.contact_force + clump.external_force) / mass +
+                       (own_mass / mass) * gravity);
           clump.angular_momentum +=
             half_dt * (clump.contact_torque + clump.external_torque);
         }
@@ -360,7 +390,7 @@ namespace riprap::dem {
         if (t.isotropic)
           {
             // L = I omega is constant, so the rotation is exact in one turn.
-            const double rate = clump.angular_momentum.norm() / t.principal_moments[0];
+            const double rate = clump.angular_momentum.norm() / moments_of(c)[0];
             if (rate > 0)
               clump.orientation = (Eigen::Quaterniond(Eigen::AngleAxisd(
                                      rate * dt, clump.angular_momentum.normalized())) *
@@ -370,7 +400,7 @@ namespace riprap::dem {
           }
         // Symmetric splitting of the free rotation into turns about the principal
         // axes: 1/2, 2/2, 3, 2/2, 1/2.
-        const Eigen::Vector3d &moments = t.principal_moments;
+        const Eigen::Vector3d moments = moments_of(c);
         Eigen::Vector3d body = clump.orientation.conjugate() * clump.angular_momentum;
         const auto      turn = [&](const unsigned int axis, const double h) {
           rotate_about_body_axis(
@@ -414,8 +444,8 @@ namespace riprap::dem {
 
     start = std::chrono::steady_clock::now();
     kick(0.5 * dt);
-    for (auto &clump : clump_list)
-      update_angular_velocity(clump);
+    for (std::size_t c = 0; c < clump_list.size(); ++c)
+      update_angular_velocity(c);
     time_spent.integration += seconds_since(start);
   }
 

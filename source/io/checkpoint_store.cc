@@ -120,6 +120,24 @@ namespace riprap {
     return out.str();
   }
 
+  std::string numbers_text(const std::vector<double> &values)
+  {
+    std::string text;
+    for (const double value : values)
+      text += exact_text(value) + " ";
+    return text;
+  }
+
+  std::vector<double> numbers_of(const std::string &text)
+  {
+    std::vector<double> values;
+    std::istringstream  in(text);
+    std::string         piece;
+    while (in >> piece)
+      values.push_back(std::stod(piece));
+    return values;
+  }
+
   std::string output_records_text(
     const std::vector<std::pair<double, std::string>> &records)
   {

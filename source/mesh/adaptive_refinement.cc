@@ -39,12 +39,13 @@ namespace riprap {
                       "(0: no limit).");
     prm.declare_entry("indicators",
                       "kelly velocity",
-                      List(Selection("kelly velocity|free surface")),
+                      List(Selection("kelly velocity|free surface|particle surface")),
                       "Refinement indicators: 'kelly velocity' (scaled to a maximum of "
                       "1, summed with the other such indicators, the top and bottom "
-                      "fractions flagged) and the band 'free surface' (cells near "
-                      "alpha_1 = 1/2 at max level, the rest coarsened unless another "
-                      "indicator keeps them).");
+                      "fractions flagged) and the bands 'free surface' (cells near "
+                      "alpha_1 = 1/2) and 'particle surface' (cells near a clump's "
+                      "surface) at max level, the rest coarsened unless another "
+                      "indicator keeps them.");
     prm.declare_entry("free surface band cells",
                       "3",
                       Integer(1, 100),
@@ -52,6 +53,12 @@ namespace riprap {
                       "Without 'bands look ahead' it must exceed the distance the "
                       "surface travels between two adaptations ('every' steps at the "
                       "CFL number).");
+    prm.declare_entry("particle band cells",
+                      "3",
+                      Integer(1, 100),
+                      "Half-width of the band around the clumps' surfaces in cells of "
+                      "max level. The band always covers where each clump moves, at its "
+                      "velocity, until the next adaptation.");
     prm.declare_entry("bands look ahead",
                       "false",
                       Bool(),
@@ -74,6 +81,7 @@ namespace riprap {
     max_cells               = prm.get_integer("max cells");
     requested               = split_list(prm.get("indicators"), ',');
     free_surface_band_cells = prm.get_integer("free surface band cells");
+    particle_band_cells     = prm.get_integer("particle band cells");
     bands_look_ahead        = prm.get_bool("bands look ahead");
     if (minimum_level > maximum_level)
       file.fail("refinement/min level",
@@ -163,10 +171,11 @@ namespace riprap {
         dealii::Vector<float> band(triangulation.n_active_cells());
         for (const auto &entry : bands)
           {
-            band = 0;
-            entry.second(free_surface_band_cells,
+            band                 = 0;
+            const bool particles = entry.first == "particle surface";
+            entry.second(particles ? particle_band_cells : free_surface_band_cells,
                          maximum_level,
-                         bands_look_ahead ? every * time_step : 0,
+                         bands_look_ahead || particles ? every * time_step : 0,
                          band);
             for (unsigned int i = 0; i < band.size(); ++i)
               in_band[i] = std::max(in_band[i], band[i]);

@@ -20,6 +20,95 @@ namespace riprap {
     return opened.count("particles") > 0 && opened.count("fluid") == 0;
   }
 
+  std::vector<dem::Wall> walls_of_box(const MeshParameters &mesh,
+                                      const ParameterFile  &file)
+  {
+    std::vector<dem::Wall> walls;
+    for (unsigned int id = 0; id < 6; ++id)
+      {
+        const auto         found = mesh.boundaries.find(id);
+        const BoundaryType type =
+          found == mesh.boundaries.end() ? BoundaryType::wall : found->second.type;
+        if (type == BoundaryType::periodic)
+          file.fail(found->second.key_path + "/condition",
+                    "periodic boundaries are not available to particles");
+        if (type == BoundaryType::open)
+          continue;
+        const unsigned int axis  = id / 2;
+        const bool         upper = id % 2 == 1;
+        Eigen::Vector3d    point(mesh.box_lower[0], mesh.box_lower[1], mesh.box_lower[2]);
+        if (upper)
+          point[axis] = mesh.box_upper[axis];
+        // The material is the particles' `wall material`, set when the system is built.
+        walls.push_back(
+          {id, point, (upper ? -1.0 : 1.0) * Eigen::Vector3d::Unit(axis), 0});
+      }
+    return walls;
+  }
+
+  double dem_time_step(const dem::ParticleParameters &parameters,
+                       const dem::ParticleSystem     &system,
+                       const ParameterFile           &file)
+  {
+    const double rayleigh = system.rayleigh_time_step();
+    const double dt       = parameters.time_step > 0 ? parameters.time_step
+                                                     : parameters.rayleigh_fraction * rayleigh;
+    if (dt > parameters.max_rayleigh_fraction * rayleigh)
+      file.fail("particles/time step",
+                "the DEM step " + format_number(dt) + " s exceeds " +
+                  format_number(parameters.max_rayleigh_fraction) +
+                  " of the Rayleigh critical step " + format_number(rayleigh) + " s");
+    return dt;
+  }
+
+  void write_particle_points(const dem::ParticleSystem &system,
+                             PointOutput               &clump_output,
+                             PointOutput               &sphere_output)
+  {
+    const auto                        &clumps = system.clumps();
+    std::vector<std::array<double, 3>> points;
+    PointOutput::Field                 id{"id", 1, {}}, type{"template", 1, {}},
+      velocity{"velocity", 3, {}}, omega{"angular_velocity", 3, {}},
+      orientation{"orientation", 4, {}}, force{"contact_force", 3, {}};
+    for (unsigned int c = 0; c < clumps.size(); ++c)
+      {
+        const auto &clump = clumps[c];
+        points.push_back({{clump.position[0], clump.position[1], clump.position[2]}});
+        id.values.push_back(c);
+        type.values.push_back(clump.type);
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            velocity.values.push_back(clump.velocity[d]);
+            omega.values.push_back(clump.angular_velocity[d]);
+            force.values.push_back(clump.contact_force[d]);
+          }
+        for (const double q : {clump.orientation.w(),
+                               clump.orientation.x(),
+                               clump.orientation.y(),
+                               clump.orientation.z()})
+          orientation.values.push_back(q);
+      }
+    clump_output.write(
+      system.time(), points, {id, type, velocity, omega, orientation, force});
+
+    points.clear();
+    PointOutput::Field radius{"radius", 1, {}}, clump_id{"clump", 1, {}},
+      sphere_velocity{"velocity", 3, {}};
+    const auto &x = system.sphere_positions();
+    for (unsigned int s = 0; s < x.size(); ++s)
+      {
+        const auto &clump = clumps[system.sphere_clumps()[s]];
+        points.push_back({{x[s][0], x[s][1], x[s][2]}});
+        radius.values.push_back(system.sphere_radii()[s]);
+        clump_id.values.push_back(system.sphere_clumps()[s]);
+        const Eigen::Vector3d v =
+          clump.velocity + clump.angular_velocity.cross(x[s] - clump.position);
+        for (unsigned int d = 0; d < 3; ++d)
+          sphere_velocity.values.push_back(v[d]);
+      }
+    sphere_output.write(system.time(), points, {radius, clump_id, sphere_velocity});
+  }
+
   void DemScene::declare_parameters(dealii::ParameterHandler &prm)
   {
     {
@@ -67,7 +156,6 @@ namespace riprap {
     }
     parameters.parse_parameters(file);
 
-    // The domain's box gives the walls: every face that is not open.
     MeshParameters mesh;
     mesh.parse_parameters(file, 3);
     if (mesh.type != MeshParameters::Type::box)
@@ -77,50 +165,24 @@ namespace riprap {
         box_low[d]  = mesh.box_lower[d];
         box_high[d] = mesh.box_upper[d];
       }
-    std::vector<dem::Wall> walls;
-    for (unsigned int id = 0; id < 6; ++id)
-      {
-        const auto         found = mesh.boundaries.find(id);
-        const BoundaryType type =
-          found == mesh.boundaries.end() ? BoundaryType::wall : found->second.type;
-        if (type == BoundaryType::periodic)
-          file.fail(found->second.key_path + "/condition",
-                    "periodic boundaries are not available to particles");
-        if (type == BoundaryType::open)
-          continue;
-        const unsigned int axis  = id / 2;
-        const bool         upper = id % 2 == 1;
-        Eigen::Vector3d    point = box_low;
-        if (upper)
-          point[axis] = box_high[axis];
-        // The material is the particles' `wall material`, set when the system is built.
-        walls.push_back(
-          {id, point, (upper ? -1.0 : 1.0) * Eigen::Vector3d::Unit(axis), 0});
-      }
-    system = std::make_unique<dem::ParticleSystem>(
+    const std::vector<dem::Wall> walls = walls_of_box(mesh, file);
+    system                             = std::make_unique<dem::ParticleSystem>(
       dem::build_particle_system(parameters, walls, file, start_time, communicator));
 
     const double rayleigh = system->rayleigh_time_step();
-    dt                    = parameters.time_step > 0 ? parameters.time_step
-                                                     : parameters.rayleigh_fraction * rayleigh;
-    if (dt > parameters.max_rayleigh_fraction * rayleigh)
-      file.fail("particles/time step",
-                "the DEM step " + format_number(dt) + " s exceeds " +
-                  format_number(parameters.max_rayleigh_fraction) +
-                  " of the Rayleigh critical step " + format_number(rayleigh) + " s");
-
-    csv_columns = {"step",
-                   "time",
-                   "dt",
-                   "kinetic_energy",
-                   "contacts",
-                   "mean_contact_force",
-                   "max_contact_force",
-                   "mean_clump_contact_force",
-                   "mean_pair_contact_force",
-                   "max_speed",
-                   "neighbour_builds",
-                   "wall_per_step"};
+    dt                    = dem_time_step(parameters, *system, file);
+    csv_columns           = {"step",
+                             "time",
+                             "dt",
+                             "kinetic_energy",
+                             "contacts",
+                             "mean_contact_force",
+                             "max_contact_force",
+                             "mean_clump_contact_force",
+                             "mean_pair_contact_force",
+                             "max_speed",
+                             "neighbour_builds",
+                             "wall_per_step"};
     if (pile_bins > 0)
       for (const std::string column : {"pile_height", "pile_slope_deg", "pile_porosity"})
         csv_columns.push_back(column);
@@ -182,50 +244,8 @@ namespace riprap {
 
   void DemScene::write_points()
   {
-    if (dealii::Utilities::MPI::this_mpi_process(communicator) != 0)
-      return;
-    const auto                        &clumps = system->clumps();
-    std::vector<std::array<double, 3>> points;
-    PointOutput::Field                 id{"id", 1, {}}, type{"template", 1, {}},
-      velocity{"velocity", 3, {}}, omega{"angular_velocity", 3, {}},
-      orientation{"orientation", 4, {}}, force{"contact_force", 3, {}};
-    for (unsigned int c = 0; c < clumps.size(); ++c)
-      {
-        const auto &clump = clumps[c];
-        points.push_back({{clump.position[0], clump.position[1], clump.position[2]}});
-        id.values.push_back(c);
-        type.values.push_back(clump.type);
-        for (unsigned int d = 0; d < 3; ++d)
-          {
-            velocity.values.push_back(clump.velocity[d]);
-            omega.values.push_back(clump.angular_velocity[d]);
-            force.values.push_back(clump.contact_force[d]);
-          }
-        for (const double q : {clump.orientation.w(),
-                               clump.orientation.x(),
-                               clump.orientation.y(),
-                               clump.orientation.z()})
-          orientation.values.push_back(q);
-      }
-    clump_output->write(
-      system->time(), points, {id, type, velocity, omega, orientation, force});
-
-    points.clear();
-    PointOutput::Field radius{"radius", 1, {}}, clump_id{"clump", 1, {}},
-      sphere_velocity{"velocity", 3, {}};
-    const auto &x = system->sphere_positions();
-    for (unsigned int s = 0; s < x.size(); ++s)
-      {
-        const auto &clump = clumps[system->sphere_clumps()[s]];
-        points.push_back({{x[s][0], x[s][1], x[s][2]}});
-        radius.values.push_back(system->sphere_radii()[s]);
-        clump_id.values.push_back(system->sphere_clumps()[s]);
-        const Eigen::Vector3d v =
-          clump.velocity + clump.angular_velocity.cross(x[s] - clump.position);
-        for (unsigned int d = 0; d < 3; ++d)
-          sphere_velocity.values.push_back(v[d]);
-      }
-    sphere_output->write(system->time(), points, {radius, clump_id, sphere_velocity});
+    if (dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
+      write_particle_points(*system, *clump_output, *sphere_output);
   }
 
   void DemScene::print_progress(const bool force)

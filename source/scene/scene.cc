@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <numeric>
@@ -117,6 +118,7 @@ namespace riprap {
     PhaseParameters::declare_parameters(prm);
     QuantitiesOfInterest::declare_parameters(prm, opened);
     dem::ParticleParameters::declare_parameters(prm, opened);
+    CouplingParameters::declare_parameters(prm);
     DemScene::declare_parameters(prm);
   }
 
@@ -182,6 +184,8 @@ namespace riprap {
         if (mesh.has_boundary_type(BoundaryType::periodic))
           file.fail("phases", "two-phase scenes do not support periodic boundaries yet");
       }
+    if (file.subsections().count("particles") > 0)
+      parse_particles(file);
     refinement.add_indicator("kelly velocity", [this](Vector<float> &indicator) {
       flow->estimate_velocity_error(indicator);
     });
@@ -192,6 +196,14 @@ namespace riprap {
                                  const double       lookahead,
                                  Vector<float>     &band) {
                             phase->free_surface_band(cells, level, lookahead, band);
+                          });
+    if (particles)
+      refinement.add_band("particle surface",
+                          [this](const unsigned int cells,
+                                 const unsigned int level,
+                                 const double       lookahead,
+                                 Vector<float>     &band) {
+                            coupling->surface_band(cells, level, lookahead, band);
                           });
 
     control.parse_parameters(file);
@@ -294,7 +306,42 @@ namespace riprap {
         csv_columns.push_back("velocity_error");
         csv_columns.push_back("pressure_error");
       }
+    if (particles)
+      for (const auto &column : ResolvedCoupling<dim>::csv_columns(std::min<unsigned int>(
+             coupling_parameters.time_series_clumps, particles->clumps().size())))
+        csv_columns.push_back(column);
     quantities.parse_parameters(file, csv_columns);
+  }
+
+  template <int dim>
+  void Scene<dim>::parse_particles(const ParameterFile &file)
+  {
+    if (dim != 3)
+      file.fail("dimension",
+                "particles in a fluid need a three-dimensional scene (dimension = 3)");
+    if (mesh.type != MeshParameters::Type::box)
+      file.fail(
+        "mesh/type",
+        "particles in a fluid need a box domain (its faces are the clumps' walls)");
+    particle_parameters.parse_parameters(file);
+    coupling_parameters.parse_parameters(file);
+    // One gravity moves the fluid and weighs the clumps.
+    Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
+    for (unsigned int d = 0; d < dim; ++d)
+      gravity[d] = fluid_parameters.gravity[d];
+    if (file.is_set("particles/gravity") &&
+        (particle_parameters.gravity - gravity).norm() > 1e-12 * (1 + gravity.norm()))
+      file.fail("particles/gravity",
+                "with a fluid the clumps take their gravity from fluid/gravity; set it "
+                "there only");
+    particle_parameters.gravity = gravity;
+    particles                   = std::make_unique<dem::ParticleSystem>(
+      dem::build_particle_system(particle_parameters,
+                                 walls_of_box(mesh, file),
+                                 file,
+                                 time_control.current_time(),
+                                 communicator));
+    dem_step = dem_time_step(particle_parameters, *particles, file);
   }
 
   template <int dim>
@@ -310,7 +357,15 @@ namespace riprap {
           << "  modules: fluid (subsection fluid); "
           << (two_phase ? "two-phase on (subsection phases)"
                         : "two-phase off (no subsection phases)")
-          << "; particles off (no subsection particles)\n";
+          << (particles ? "; particles on (subsection particles: " +
+                            std::to_string(particles->clumps().size()) + " clumps, " +
+                            std::to_string(particles->n_spheres()) +
+                            " sub-spheres, resolved coupling)"
+                        : std::string("; particles off (no subsection particles)"))
+          << "\n";
+    if (particles)
+      pcout << "  DEM step " << format_number(dem_step) << " s = " << std::setprecision(3)
+            << dem_step / particles->rayleigh_time_step() << " of the Rayleigh step\n";
 
     timer = std::make_unique<TimerOutput>(
       communicator, pcout, TimerOutput::never, TimerOutput::wall_times);
@@ -319,19 +374,42 @@ namespace riprap {
     std::shared_ptr<Function<dim>> body_force;
     if (!is_zero_function(fluid_parameters.body_force))
       body_force = make_function<dim>(fluid_parameters.body_force, dim);
+    Tensor<1, dim> gravity;
+    for (unsigned int d = 0; d < dim; ++d)
+      gravity[d] = fluid_parameters.gravity[d];
+    std::shared_ptr<const FluidCoefficients<dim>> coefficients;
     if (two_phase)
       {
         phase = std::make_unique<PhaseField<dim>>(
           triangulation, *mapping, phase_parameters, mesh, *timer);
-        Tensor<1, dim> gravity;
-        for (unsigned int d = 0; d < dim; ++d)
-          gravity[d] = fluid_parameters.gravity[d];
-        flow->set_coefficients(
-          std::make_shared<Mixture<dim>>(*phase, gravity, body_force));
+        coefficients = std::make_shared<Mixture<dim>>(*phase, gravity, body_force);
       }
     else
-      flow->set_coefficients(std::make_shared<UniformFluid<dim>>(
-        fluid_parameters.density, fluid_parameters.viscosity, body_force));
+      coefficients = std::make_shared<UniformFluid<dim>>(
+        fluid_parameters.density, fluid_parameters.viscosity, body_force);
+    if (particles)
+      {
+        coupling = std::make_unique<ResolvedCoupling<dim>>(
+          coupling_parameters,
+          *particles,
+          dem_step,
+          triangulation,
+          *mapping,
+          fluid_parameters.velocity_degree,
+          gravity,
+          two_phase ? phase_parameters.air_density : fluid_parameters.density,
+          two_phase
+            ? std::max(phase_parameters.water_density, phase_parameters.air_density)
+            : fluid_parameters.density,
+          two_phase
+            ? std::max(phase_parameters.water_viscosity, phase_parameters.air_viscosity)
+            : fluid_parameters.viscosity);
+        coefficients = coupling->coefficients(coefficients);
+        clump_output = std::make_unique<PointOutput>(control.output_directory, "clumps");
+        sphere_output =
+          std::make_unique<PointOutput>(control.output_directory, "spheres");
+      }
+    flow->set_coefficients(coefficients);
 
     // Uniform cost per cell for now; modules with per-cell work (particles) will add.
     triangulation.signals.weight.connect(
@@ -349,10 +427,10 @@ namespace riprap {
         restart();
         return;
       }
-    if (phase)
+    if (phase || coupling)
       {
         // The initial water is sampled again on each mesh, so that the band starts at
-        // the finest level with exact cell fractions.
+        // the finest level with exact cell fractions; the clumps are found again.
         const auto is_water = water_indicator<dim>(phase_parameters.initial_water);
         for (unsigned int i = 0; i <= refinement.initial_adaptations(); ++i)
           {
@@ -361,8 +439,13 @@ namespace riprap {
                 refinement.mark_cells(triangulation);
                 triangulation.execute_coarsening_and_refinement();
               }
-            phase->setup_dofs();
-            phase->set_initial_water(is_water);
+            if (coupling)
+              coupling->locate();
+            if (phase)
+              {
+                phase->setup_dofs();
+                phase->set_initial_water(is_water);
+              }
           }
       }
     flow->setup_dofs();
@@ -371,6 +454,8 @@ namespace riprap {
     velocity->set_time(time_control.current_time());
     pressure->set_time(time_control.current_time());
     flow->set_initial_conditions(*velocity, *pressure, time_control.current_time());
+    if (coupling)
+      coupling->compute_loads(*flow, time_control.current_time(), 0);
     series           = std::make_unique<CsvSeries>(csv_name, csv_columns, communicator);
     next_output_time = time_control.current_time();
   }
@@ -388,10 +473,28 @@ namespace riprap {
     };
 
     triangulation.load(store.latest_mesh_prefix());
-    std::vector<double> history;
-    for (const auto &piece : split_list(values.at("fluid history"), ' '))
-      if (!piece.empty())
-        history.push_back(std::stod(piece));
+    if (particles)
+      {
+        std::ifstream in(store.latest_mesh_prefix() + "-particles-" +
+                           std::to_string(Utilities::MPI::this_mpi_process(communicator)),
+                         std::ios::binary);
+        if (!in)
+          file.fail("simulation/resume",
+                    "the checkpoint in " + control.output_directory +
+                      " has no particle state for this rank (written by fewer ranks?)");
+        try
+          {
+            particles->load(in);
+          }
+        catch (const std::runtime_error &error)
+          {
+            file.fail("simulation/resume", error.what());
+          }
+        coupling->restore_history(numbers_of(values.at("coupling history")));
+        // The fluid may evaluate its coefficients as it takes the mesh back.
+        coupling->locate();
+      }
+    const std::vector<double> history = numbers_of(values.at("fluid history"));
     if (phase)
       {
         phase->finish_restart();
@@ -444,10 +547,18 @@ namespace riprap {
         values["water inflow"]         = exact_text(phase->diagnostics().water_inflow);
         values["initial water volume"] = exact_text(phase->diagnostics().initial_volume);
       }
-    std::string history;
-    for (const double value : flow->history())
-      history += exact_text(value) + " ";
-    values["fluid history"]  = history;
+    values["fluid history"] = numbers_text(flow->history());
+    if (particles)
+      {
+        std::ofstream out(
+          prefix + "-particles-" +
+            std::to_string(Utilities::MPI::this_mpi_process(communicator)),
+          std::ios::binary);
+        particles->save(out);
+        if (!out)
+          throw std::runtime_error("cannot write the particle checkpoint");
+        values["coupling history"] = numbers_text(coupling->history());
+      }
     values["output records"] = output_records_text(field_output->records());
     store.commit(time_control.step_number(), values);
   }
@@ -463,6 +574,9 @@ namespace riprap {
       phase->prepare_for_mesh_change();
     flow->prepare_for_mesh_change();
     triangulation.execute_coarsening_and_refinement();
+    // The clumps first: the flow evaluates the penalisation when it takes its new mesh.
+    if (coupling)
+      coupling->locate();
     if (phase)
       phase->finish_mesh_change();
     flow->finish_mesh_change();
@@ -477,11 +591,15 @@ namespace riprap {
     flow->add_output_fields(data_out);
     if (phase)
       phase->add_output_fields(data_out);
+    if (coupling)
+      coupling->add_output_fields(data_out);
     field_output->write(data_out,
                         triangulation,
                         *mapping,
                         fluid_parameters.velocity_degree,
                         time_control.current_time());
+    if (particles && Utilities::MPI::this_mpi_process(communicator) == 0)
+      write_particle_points(*particles, *clump_output, *sphere_output);
   }
 
   template <int dim>
@@ -536,6 +654,8 @@ namespace riprap {
         row.push_back(velocity_error);
         row.push_back(pressure_error);
       }
+    if (coupling)
+      coupling->add_csv_values(row);
     series->add_row(row);
   }
 
@@ -621,10 +741,15 @@ namespace riprap {
           phase->prepare_fluxes(flow->velocity_dof_handler(), flow->velocity());
         const double dt = time_control.next_step(
           flow->diagnostics().cfl_rate,
-          phase ? phase->max_step() : std::numeric_limits<double>::max());
+          std::min(phase ? phase->max_step() : std::numeric_limits<double>::max(),
+                   coupling ? coupling->max_step() : std::numeric_limits<double>::max()));
+        if (coupling)
+          coupling->move_particles(dt);
         if (phase)
           phase->advance(dt, time_control.current_time() + dt);
         statistics = flow->advance(time_control.current_time() + dt, dt);
+        if (coupling)
+          coupling->compute_loads(*flow, time_control.current_time() + dt, dt);
         time_control.advance(dt);
         ++steps_this_run;
         add_csv_row(step_timer.wall_time(), statistics);
@@ -680,6 +805,12 @@ namespace riprap {
   }
 
   template <int dim>
+  const dem::ParticleSystem *Scene<dim>::particle_system() const
+  {
+    return particles.get();
+  }
+
+  template <int dim>
   const CsvSeries &Scene<dim>::time_series() const
   {
     return *series;
@@ -704,11 +835,6 @@ namespace riprap {
             DemScene scene(file, communicator);
             return scene.run();
           }
-        if (file.subsections().count("particles") > 0)
-          file.fail("particles",
-                    "particles in a fluid need the fluid-particle coupling, which this "
-                    "version does not have yet; remove the 'fluid' subsection for a "
-                    "scene of particles only");
         if (scene_dimension(file) == 2)
           {
             Scene<2> scene(file, communicator);

@@ -21,6 +21,9 @@ namespace riprap {
     unsigned int dem_substeps    = 0; ///< 0: as many as the DEM step needs
     double       smoothing_cells = 1;
     double       relaxation      = 0.99;
+    double       added_mass      = 1; ///< C_V of the virtual mass
     bool         correct_volumes = true;
+    /// The first this many clumps have their columns in the CSV.
+    unsigned int time_series_clumps = 10;
   };
 } // namespace riprap

@@ -18,11 +18,12 @@ namespace riprap {
    * plus the buoyancy -rho_ref V g of the hydrostatic part that p_rgh leaves out.
    *
    * Momentum exchange: what the penalisation takes from the fluid, int kappa (u - u_s),
-   * plus the change of the momentum of the fluid inside the clump, d/dt int alpha_s
-   * rho u (from the fluid's own velocity, Kempe & Froehlich 2012, rather than the
-   * clump's, which keeps light clumps stable), less the body force the fluid inside
-   * carries, int alpha_s f, and the same -rho_ref V g. What the fluid loses the clump
-   * gains.
+   * plus the change over the step of the momentum of the fluid inside the clump,
+   * d/dt int alpha_s rho u (from the fluid's own velocity, as Kempe & Froehlich 2012,
+   * rather than the clump's), less the body force the fluid inside carries,
+   * int alpha_s f, and the same -rho_ref V g. What the fluid loses the clump gains.
+   * (The fluid's own BDF2 derivative, int alpha_s rho (du/dt + grad u u), in place of
+   * the first-order difference made a sphere of half the fluid's density unstable.)
    */
   template <int dim>
   class HydrodynamicLoads
@@ -35,7 +36,8 @@ namespace riprap {
                       const dealii::Tensor<1, dim>  &gravity,
                       double                         reference_density);
 
-    /// After the fluid step that ended at @p time, of length @p dt (collective).
+    /// After the fluid step that ended at @p time, of length @p dt (0 at the start: no
+    /// change of the inner momentum yet); collective.
     void compute(const NavierStokesProjection<dim> &flow, double time, double dt);
 
     struct Loads
@@ -45,6 +47,10 @@ namespace riprap {
     const Loads &momentum_exchange() const;
     const Loads &stress_divergence() const;
 
+    /// Both loads and the inner momentum of each clump, for a checkpoint.
+    std::vector<double> history() const;
+    void                restore_history(const std::vector<double> &values);
+
   private:
     const SolidFraction<dim>     &solids;
     const RigidBodyPenalty<dim>  &penalty;
@@ -52,7 +58,7 @@ namespace riprap {
     const Eigen::Vector3d         gravity;
     const double                  reference_density;
     Loads                         exchange, stress;
-    /// int alpha_s rho u and int alpha_s rho r x u of each clump at the last step.
+    /// int alpha_s rho u and int alpha_s rho r x u of each clump after the last step.
     std::vector<Eigen::Vector3d> inner_momentum, inner_angular_momentum;
   };
 } // namespace riprap

@@ -2,6 +2,7 @@
 
 #include <riprap/dem/particle_system.h>
 
+#include <deal.II/base/bounding_box.h>
 #include <deal.II/base/quadrature.h>
 #include <deal.II/base/tensor.h>
 #include <deal.II/distributed/tria.h>
@@ -88,6 +89,17 @@ namespace riprap {
     const std::vector<double> &integrated_volumes() const;
     const std::vector<double> &clump_volumes() const;
 
+    /**
+     * The refinement band around the clumps' surfaces as the last update() saw them:
+     * 1 for this rank's active cells within @p cells cells of @p level of a surface
+     * (or where it moves within @p lookahead seconds at the clump's velocity), 0
+     * elsewhere; cells deep inside a clump are not in the band.
+     */
+    void surface_band(unsigned int           cells,
+                      unsigned int           level,
+                      double                 lookahead,
+                      dealii::Vector<float> &band) const;
+
     /// The cell averages of the total solid fraction (capped at 1), per active cell.
     void cell_averages(dealii::Vector<float> &averages) const;
 
@@ -97,6 +109,10 @@ namespace riprap {
                     const Eigen::Vector3d &x,
                     Eigen::Vector3d       &normal) const;
     double cell_epsilon(const CellIterator &cell) const;
+    /// The cells of this rank whose boxes meet a box of half-width @p margin about the
+    /// centroid of @p clump.
+    std::vector<std::pair<dealii::BoundingBox<dim>, CellIterator>> cells_around(
+      unsigned int clump, double margin) const;
     /// The integrals of alpha_s and |grad alpha_s| of each clump at the offsets.
     void integrate(std::vector<double> &volumes, std::vector<double> &areas) const;
 

@@ -115,6 +115,14 @@ namespace riprap::dem {
       std::function<void(double t, Eigen::Vector3d &velocity, Eigen::Vector3d &omega)>;
     void set_prescribed_motion(unsigned int clump, PrescribedMotion motion);
 
+    /**
+     * An added mass and an isotropic added moment of inertia that the integrator
+     * puts beside the clump's own (a coupling's virtual mass, which adds the matching
+     * force to the external one); gravity still weighs the own mass only. The angular
+     * velocity is kept; the angular momentum carried then includes the added moment.
+     */
+    void set_added_inertia(unsigned int clump, double mass, double moment);
+
     void add_wall(const Wall &wall);
     void set_gravity(const Eigen::Vector3d &gravity);
 
@@ -169,7 +177,10 @@ namespace riprap::dem {
     void compute_forces();
     void kick(double half_dt);
     void drift(double dt);
-    void update_angular_velocity(Clump &clump) const;
+    void update_angular_velocity(unsigned int clump);
+    /// The mass and principal moments the integrator uses, with the added ones.
+    double          mass_of(unsigned int clump) const;
+    Eigen::Vector3d moments_of(unsigned int clump) const;
 
     MPI_Comm                       communicator;
     unsigned int                   rank, n_ranks;
@@ -178,6 +189,7 @@ namespace riprap::dem {
     RollingModel                   rolling_model;
     std::vector<ClumpType>         types;
     std::vector<Clump>             clump_list;
+    std::vector<double>            added_mass, added_moment; // per clump
     std::vector<PrescribedMotion>  prescribed;
     std::vector<Wall>              walls;
     Eigen::Vector3d                gravity        = Eigen::Vector3d::Zero();

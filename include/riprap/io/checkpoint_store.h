@@ -44,6 +44,10 @@ namespace riprap {
   /// A number as checkpoint text, every digit kept.
   std::string exact_text(double value);
 
+  /// Numbers as checkpoint text (separated by blanks), every digit kept, and back.
+  std::string         numbers_text(const std::vector<double> &values);
+  std::vector<double> numbers_of(const std::string &text);
+
   /// Output records (time, file) as checkpoint text, and back.
   std::string output_records_text(
     const std::vector<std::pair<double, std::string>> &records);

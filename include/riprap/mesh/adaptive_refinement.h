@@ -16,7 +16,7 @@ namespace riprap {
    * the top and bottom fractions of cells are flagged, within `min level` and
    * `max level`; bands (the free surface) then hold their cells at `max level`. The
    * indicators are functions filling one value per active cell, so that this module knows
-   * no field (Kelly on velocity now; particle and free-surface bands later).
+   * no field (Kelly on velocity, the free-surface and particle-surface bands).
    */
   template <int dim>
   class AdaptiveRefinement
@@ -66,6 +66,7 @@ namespace riprap {
     std::vector<std::pair<std::string, Indicator>> indicators;
     std::vector<std::pair<std::string, Band>>      bands;
     unsigned int                                   free_surface_band_cells = 3;
+    unsigned int                                   particle_band_cells     = 3;
     bool                                           bands_look_ahead        = false;
   };
 } // namespace riprap

@@ -5,6 +5,7 @@
 #include <riprap/dem/particle_system.h>
 #include <riprap/io/csv_series.h>
 #include <riprap/io/point_output.h>
+#include <riprap/mesh/mesh_parameters.h>
 #include <riprap/scene/quantities_of_interest.h>
 #include <riprap/scene/run_control.h>
 #include <riprap/scene/run_summary.h>
@@ -68,6 +69,21 @@ namespace riprap {
     Eigen::Vector3d                      box_low, box_high;
     double                               last_progress = -1;
   };
+
+  /// The DEM's walls of a box domain: every face that is not open.
+  std::vector<dem::Wall> walls_of_box(const MeshParameters &mesh,
+                                      const ParameterFile  &file);
+
+  /// The DEM step a scene asks for (its own or a fraction of the Rayleigh step);
+  /// fails when it exceeds `max rayleigh fraction` of the Rayleigh step.
+  double dem_time_step(const dem::ParticleParameters &parameters,
+                       const dem::ParticleSystem     &system,
+                       const ParameterFile           &file);
+
+  /// The clumps and their sub-spheres as point clouds at the system's time (rank 0).
+  void write_particle_points(const dem::ParticleSystem &system,
+                             PointOutput               &clump_output,
+                             PointOutput               &sphere_output);
 
   /// Whether a parsed scene describes particles without a fluid.
   bool is_particle_only_scene(const ParameterFile &file);

@@ -3,9 +3,14 @@
 #include <riprap/core/function_input.h>
 #include <riprap/core/parameter_file.h>
 #include <riprap/core/time_control.h>
+#include <riprap/coupling/coupling_parameters.h>
+#include <riprap/coupling/resolved_coupling.h>
+#include <riprap/dem/particle_parameters.h>
+#include <riprap/dem/particle_system.h>
 #include <riprap/fluid/navier_stokes_projection.h>
 #include <riprap/io/csv_series.h>
 #include <riprap/io/field_output.h>
+#include <riprap/io/point_output.h>
 #include <riprap/mesh/adaptive_refinement.h>
 #include <riprap/mesh/mesh_parameters.h>
 #include <riprap/scene/quantities_of_interest.h>
@@ -57,14 +62,17 @@ namespace riprap {
     const NavierStokesProjection<dim> &fluid() const;
     /// The phase field; null in a single-phase scene.
     const PhaseField<dim> *phase_field() const;
-    const CsvSeries       &time_series() const;
-    const TimeControl     &time() const;
+    /// The clumps; null in a scene without particles.
+    const dem::ParticleSystem *particle_system() const;
+    const CsvSeries           &time_series() const;
+    const TimeControl         &time() const;
 
   private:
     int run_steps();
     /// What the summary says of the run so far, with @p status.
     RunOutcome outcome(const std::string &status) const;
     void       parse_parameters(const ParameterFile &file);
+    void       parse_particles(const ParameterFile &file);
     void       setup();
     void       restart();
     void       write_checkpoint();
@@ -92,8 +100,14 @@ namespace riprap {
 
     std::unique_ptr<NavierStokesProjection<dim>> flow;
     std::unique_ptr<PhaseField<dim>>             phase; ///< two-phase scenes only
-    std::unique_ptr<FieldOutput<dim>>            field_output;
-    std::unique_ptr<CsvSeries>                   series;
+    dem::ParticleParameters                      particle_parameters;
+    CouplingParameters                           coupling_parameters;
+    double                                       dem_step = 0;
+    std::unique_ptr<dem::ParticleSystem>   particles; ///< scenes with particles only
+    std::unique_ptr<ResolvedCoupling<dim>> coupling;
+    std::unique_ptr<PointOutput>           clump_output, sphere_output;
+    std::unique_ptr<FieldOutput<dim>>      field_output;
+    std::unique_ptr<CsvSeries>             series;
 
     RunControl                              control;
     typename FieldOutput<dim>::Format       output_format = FieldOutput<dim>::Format::vtu;

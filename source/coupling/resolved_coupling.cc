@@ -1,0 +1,232 @@
+#include <riprap/coupling/resolved_coupling.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace riprap {
+  template <int dim>
+  ResolvedCoupling<dim>::ResolvedCoupling(
+    const CouplingParameters                                &parameters,
+    dem::ParticleSystem                                     &particles,
+    const double                                             dem_step,
+    const dealii::parallel::distributed::Triangulation<dim> &triangulation,
+    const dealii::Mapping<dim>                              &mapping,
+    const unsigned int                                       velocity_degree,
+    const dealii::Tensor<1, dim>                            &gravity,
+    const double                                             reference_density,
+    const double                                             densest_fluid,
+    const double                                             viscosity)
+      : parameters(parameters)
+      , particles(particles)
+      , dem_step(dem_step)
+      , triangulation(triangulation)
+      , quadrature(velocity_degree + 1)
+      , solids(triangulation,
+               mapping,
+               quadrature,
+               parameters.smoothing_cells,
+               parameters.correct_volumes)
+      , gravity(gravity)
+      , reference_density(reference_density)
+      , densest_fluid(densest_fluid)
+      , viscosity(viscosity)
+  {
+    const auto &clumps = particles.clumps();
+    for (unsigned int k = 0; k < clumps.size(); ++k)
+      {
+        const auto  &type          = particles.type(clumps[k].type);
+        const double solid_density = type.mass / type.volume;
+        virtual_mass.push_back(parameters.added_mass * densest_fluid * type.volume);
+        virtual_moment.push_back(parameters.added_mass * densest_fluid / solid_density *
+                                 type.principal_moments.maxCoeff());
+        particles.set_added_inertia(k, virtual_mass[k], virtual_moment[k]);
+      }
+  }
+
+  template <int dim>
+  std::shared_ptr<const FluidCoefficients<dim>> ResolvedCoupling<dim>::coefficients(
+    std::shared_ptr<const FluidCoefficients<dim>> fluid)
+  {
+    penalty = std::make_shared<RigidBodyPenalty<dim>>(
+      std::move(fluid), solids, parameters.relaxation);
+    loads = std::make_unique<HydrodynamicLoads<dim>>(
+      solids, *penalty, quadrature, gravity, reference_density);
+    return penalty;
+  }
+
+  template <int dim>
+  void ResolvedCoupling<dim>::locate()
+  {
+    solids.update(particles);
+  }
+
+  template <int dim>
+  double ResolvedCoupling<dim>::max_step() const
+  {
+    double      step   = std::numeric_limits<double>::max();
+    const auto &clumps = particles.clumps();
+    for (unsigned int k = 0; k < clumps.size(); ++k)
+      if (clumps[k].motion == dem::Motion::free)
+        {
+          const auto  &type     = particles.type(clumps[k].type);
+          const double diameter = std::cbrt(6 * type.volume / M_PI);
+          const double reynolds =
+            densest_fluid * clumps[k].velocity.norm() * diameter / viscosity;
+          const double drag =
+            3 * M_PI * viscosity * diameter * (1 + 0.15 * std::pow(reynolds, 0.687));
+          const double turning = M_PI * viscosity * std::pow(diameter, 3);
+          step =
+            std::min({step,
+                      (type.mass + virtual_mass[k]) / drag,
+                      (type.principal_moments.minCoeff() + virtual_moment[k]) / turning});
+        }
+    return step;
+  }
+
+  template <int dim>
+  unsigned int ResolvedCoupling<dim>::substeps(const double dt) const
+  {
+    if (parameters.dem_substeps > 0)
+      return parameters.dem_substeps;
+    return std::max(1u,
+                    static_cast<unsigned int>(std::ceil(dt / dem_step * (1 - 1e-12))));
+  }
+
+  template <int dim>
+  void ResolvedCoupling<dim>::move_particles(const double dt)
+  {
+    const auto &acting = parameters.force == CouplingParameters::Force::stress_divergence
+                           ? loads->stress_divergence()
+                           : loads->momentum_exchange();
+    auto       &clumps = particles.clumps();
+    const bool accelerated = previous_velocity.size() == clumps.size() && previous_dt > 0;
+    previous_velocity.resize(clumps.size());
+    previous_omega.resize(clumps.size());
+    for (unsigned int k = 0; k < clumps.size(); ++k)
+      {
+        clumps[k].external_force  = acting.force[k];
+        clumps[k].external_torque = acting.torque[k];
+        if (accelerated)
+          {
+            clumps[k].external_force +=
+              virtual_mass[k] * (clumps[k].velocity - previous_velocity[k]) / previous_dt;
+            clumps[k].external_torque +=
+              virtual_moment[k] * (clumps[k].angular_velocity - previous_omega[k]) /
+              previous_dt;
+          }
+        previous_velocity[k] = clumps[k].velocity;
+        previous_omega[k]    = clumps[k].angular_velocity;
+      }
+    previous_dt = dt;
+    particles.advance(dt, substeps(dt));
+    solids.update(particles);
+    penalty->set_time_step(dt);
+  }
+
+  template <int dim>
+  void ResolvedCoupling<dim>::compute_loads(const NavierStokesProjection<dim> &flow,
+                                            const double                       time,
+                                            const double                       dt)
+  {
+    loads->compute(flow, time, dt);
+  }
+
+  template <int dim>
+  void ResolvedCoupling<dim>::surface_band(const unsigned int     cells,
+                                           const unsigned int     level,
+                                           const double           lookahead,
+                                           dealii::Vector<float> &band) const
+  {
+    solids.surface_band(cells, level, lookahead, band);
+  }
+
+  template <int dim>
+  void ResolvedCoupling<dim>::add_output_fields(dealii::DataOut<dim> &data_out)
+  {
+    solids.cell_averages(cell_fraction);
+    data_out.add_data_vector(
+      cell_fraction, "solid_fraction", dealii::DataOut<dim>::type_cell_data);
+  }
+
+  template <int dim>
+  std::vector<std::string> ResolvedCoupling<dim>::csv_columns(const unsigned int n_clumps)
+  {
+    std::vector<std::string> columns;
+    for (unsigned int k = 0; k < n_clumps; ++k)
+      for (const char *quantity : {"position",
+                                   "velocity",
+                                   "angular_velocity",
+                                   "exchange_force",
+                                   "stress_force",
+                                   "exchange_torque",
+                                   "stress_torque"})
+        for (const char axis : {'x', 'y', 'z'})
+          columns.push_back("clump_" + std::to_string(k) + "_" + quantity + "_" + axis);
+    columns.emplace_back("solid_cells");
+    columns.emplace_back("solid_volume_error");
+    return columns;
+  }
+
+  template <int dim>
+  void ResolvedCoupling<dim>::add_csv_values(std::vector<double> &row) const
+  {
+    const auto        &clumps = particles.clumps();
+    const unsigned int csv_clumps =
+      std::min<unsigned int>(parameters.time_series_clumps, clumps.size());
+    for (unsigned int k = 0; k < csv_clumps; ++k)
+      {
+        const auto &clump = clumps[k];
+        for (const Eigen::Vector3d &v : {clump.position,
+                                         clump.velocity,
+                                         clump.angular_velocity,
+                                         loads->momentum_exchange().force[k],
+                                         loads->stress_divergence().force[k],
+                                         loads->momentum_exchange().torque[k],
+                                         loads->stress_divergence().torque[k]})
+          row.insert(row.end(), {v[0], v[1], v[2]});
+      }
+    row.push_back(dealii::Utilities::MPI::sum<double>(solids.cells().size(),
+                                                      triangulation.get_communicator()));
+    double worst = 0;
+    for (unsigned int k = 0; k < solids.n_clumps(); ++k)
+      worst = std::max(
+        worst, std::abs(solids.integrated_volumes()[k] / solids.clump_volumes()[k] - 1));
+    row.push_back(worst);
+  }
+
+  template <int dim>
+  std::vector<double> ResolvedCoupling<dim>::history() const
+  {
+    std::vector<double> values{previous_dt};
+    for (const auto *list : {&previous_velocity, &previous_omega})
+      for (const auto &v : *list)
+        values.insert(values.end(), {v[0], v[1], v[2]});
+    const auto of_loads = loads->history();
+    values.insert(values.end(), of_loads.begin(), of_loads.end());
+    return values;
+  }
+
+  template <int dim>
+  void ResolvedCoupling<dim>::restore_history(const std::vector<double> &values)
+  {
+    const unsigned int n = particles.clumps().size();
+    AssertThrow(values.size() >= 1 + 6 * n,
+                dealii::ExcMessage("the checkpoint's coupling history is incomplete"));
+    previous_dt    = values[0];
+    unsigned int i = 1;
+    for (auto *list : {&previous_velocity, &previous_omega})
+      {
+        list->resize(n);
+        for (auto &v : *list)
+          {
+            v = Eigen::Vector3d(values[i], values[i + 1], values[i + 2]);
+            i += 3;
+          }
+      }
+    loads->restore_history(std::vector<double>(values.begin() + i, values.end()));
+  }
+
+  template class ResolvedCoupling<2>;
+  template class ResolvedCoupling<3>;
+} // namespace riprap
