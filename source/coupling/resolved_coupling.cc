@@ -16,7 +16,8 @@ namespace riprap {
     const dealii::Tensor<1, dim>                            &gravity,
     const double                                             reference_density,
     const double                                             densest_fluid,
-    const double                                             viscosity)
+    const double                                             viscosity,
+    dealii::TimerOutput                                     &timer)
       : parameters(parameters)
       , particles(particles)
       , dem_step(dem_step)
@@ -31,6 +32,7 @@ namespace riprap {
       , reference_density(reference_density)
       , densest_fluid(densest_fluid)
       , viscosity(viscosity)
+      , timer(timer)
   {
     const auto &clumps = particles.clumps();
     for (unsigned int k = 0; k < clumps.size(); ++k)
@@ -58,6 +60,7 @@ namespace riprap {
   template <int dim>
   void ResolvedCoupling<dim>::locate()
   {
+    dealii::TimerOutput::Scope scope(timer, "coupling: solid fraction");
     solids.update(particles);
   }
 
@@ -119,8 +122,11 @@ namespace riprap {
         previous_omega[k]    = clumps[k].angular_velocity;
       }
     previous_dt = dt;
-    particles.advance(dt, substeps(dt));
-    solids.update(particles);
+    {
+      dealii::TimerOutput::Scope scope(timer, "coupling: DEM");
+      particles.advance(dt, substeps(dt));
+    }
+    locate();
     penalty->set_time_step(dt);
   }
 
@@ -129,6 +135,7 @@ namespace riprap {
                                             const double                       time,
                                             const double                       dt)
   {
+    dealii::TimerOutput::Scope scope(timer, "coupling: forces");
     loads->compute(flow, time, dt);
   }
 

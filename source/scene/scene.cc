@@ -403,7 +403,8 @@ namespace riprap {
             : fluid_parameters.density,
           two_phase
             ? std::max(phase_parameters.water_viscosity, phase_parameters.air_viscosity)
-            : fluid_parameters.viscosity);
+            : fluid_parameters.viscosity,
+          *timer);
         coefficients = coupling->coefficients(coefficients);
         clump_output = std::make_unique<PointOutput>(control.output_directory, "clumps");
         sphere_output =

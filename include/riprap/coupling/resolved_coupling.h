@@ -7,6 +7,7 @@
 #include <riprap/dem/particle_system.h>
 #include <riprap/fluid/navier_stokes_projection.h>
 
+#include <deal.II/base/timer.h>
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
 
@@ -30,7 +31,8 @@ namespace riprap {
     /// @p dem_step: the DEM's step; @p reference_density: the density whose
     /// hydrostatic pressure p_rgh leaves out; @p densest_fluid: the density of the
     /// virtual mass; @p viscosity: the largest fluid viscosity. Gives the clumps
-    /// their added inertia.
+    /// their added inertia. Times its parts as "coupling: DEM", "coupling: solid
+    /// fraction" and "coupling: forces".
     ResolvedCoupling(
       const CouplingParameters                                &parameters,
       dem::ParticleSystem                                     &particles,
@@ -41,7 +43,8 @@ namespace riprap {
       const dealii::Tensor<1, dim>                            &gravity,
       double                                                   reference_density,
       double                                                   densest_fluid,
-      double                                                   viscosity);
+      double                                                   viscosity,
+      dealii::TimerOutput                                     &timer);
 
     /// The fluid's own coefficients with the penalisation added, for the fluid solver.
     std::shared_ptr<const FluidCoefficients<dim>> coefficients(
@@ -106,6 +109,7 @@ namespace riprap {
     const double                                             reference_density;
     const double                                             densest_fluid;
     const double                                             viscosity;
+    dealii::TimerOutput                                     &timer;
     dealii::Vector<float>                                    cell_fraction;
     /// The virtual mass and moment of each clump, and its velocity and angular
     /// velocity at the start of the last fluid step, of length previous_dt.
