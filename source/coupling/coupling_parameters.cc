@@ -30,9 +30,9 @@ namespace riprap {
       "0.99",
       Double(0, 0.999999),
       "c_v: the share of the difference between the fluid's and the clump's velocity "
-      "that one momentum step removes where the solid fraction alpha_s is 1 (c_v "
-      "alpha_s where it is less); the penalisation is kappa = (rho / dt) c_v alpha_s "
-      "/ (1 - c_v alpha_s).");
+      "that one momentum step removes inside the clump; the penalisation is kappa = "
+      "c_v / (1 - c_v) m (rho / dt + mu / h^2) with m the clump's mask (1 deeper than "
+      "one smoothing width inside the surface, 0 outside it).");
     prm.declare_entry(
       "added mass coefficient",
       "1",

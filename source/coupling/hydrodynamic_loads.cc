@@ -75,9 +75,9 @@ namespace riprap {
         solids.evaluate(cell, points, shares);
         for (unsigned int q = 0; q < points.size(); ++q)
           {
-            double total = 0;
+            double mask = 0;
             for (const auto &share : shares[q])
-              total += share.fraction;
+              mask += share.mask;
             const double                  JxW    = fe_values.JxW(q);
             const dealii::Tensor<2, dim> &grad_u = fields.velocity_gradient[q];
             const dealii::Tensor<2, dim>  tau =
@@ -96,9 +96,10 @@ namespace riprap {
                 stress.force[k] += t;
                 stress.torque[k] += r.cross(t);
 
-                const Eigen::Vector3d e = (share.fraction / total * exchange_density -
-                                           share.fraction * body_force) *
-                                          JxW;
+                const Eigen::Vector3d e =
+                  ((mask > 0 ? share.mask / mask : 0.0) * exchange_density -
+                   share.fraction * body_force) *
+                  JxW;
                 exchange.force[k] += e;
                 exchange.torque[k] += r.cross(e);
 

@@ -29,20 +29,23 @@ namespace riprap {
     if (!solids.near_clump(cell))
       return;
     solids.evaluate(cell, points, shares);
+    const double edge      = solids.cell_edge(cell);
+    const double stiffness = relaxation / (1 - relaxation);
     for (unsigned int q = 0; q < points.size(); ++q)
       {
-        double                 fraction = 0;
+        double                 mask = 0;
         dealii::Tensor<1, dim> velocity;
         for (const auto &share : shares[q])
           {
-            fraction += share.fraction;
-            velocity += share.fraction * solids.rigid_velocity(share.clump, points[q]);
+            mask += share.mask;
+            velocity += share.mask * solids.rigid_velocity(share.clump, points[q]);
           }
-        if (fraction == 0)
+        if (mask == 0)
           continue;
-        const double blend         = relaxation * std::min(fraction, 1.0);
-        values.penalty[q]          = values.density[q] * step_rate * blend / (1 - blend);
-        values.penalty_velocity[q] = velocity / fraction;
+        values.penalty[q] =
+          stiffness * std::min(mask, 1.0) *
+          (values.density[q] * step_rate + values.viscosity[q] / (edge * edge));
+        values.penalty_velocity[q] = velocity / mask;
       }
   }
 

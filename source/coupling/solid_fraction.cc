@@ -102,6 +102,12 @@ namespace riprap {
   }
 
   template <int dim>
+  double SolidFraction<dim>::cell_edge(const CellIterator &cell) const
+  {
+    return std::pow(cell->measure(), 1.0 / dim);
+  }
+
+  template <int dim>
   double SolidFraction<dim>::distance(const unsigned int     clump,
                                       const Eigen::Vector3d &x,
                                       Eigen::Vector3d       &normal) const
@@ -325,8 +331,10 @@ namespace riprap {
           const double s        = -distance(k, to_eigen(points[q]), normal);
           const double fraction = smoothed_heaviside(s, eps);
           if (fraction > 0)
-            shares[q].push_back(
-              {k, fraction, -smoothed_delta(s, eps) * to_tensor<dim>(normal)});
+            shares[q].push_back({k,
+                                 fraction,
+                                 -smoothed_delta(s, eps) * to_tensor<dim>(normal),
+                                 smoothed_heaviside(s - eps, eps)});
         }
   }
 

@@ -10,15 +10,16 @@ namespace riprap {
   /**
    * The rigid-body constraint (Shen et al. 2022, Eq. 21-23) as an implicit
    * penalisation of the momentum step: the coefficients of the fluid around the
-   * clumps, plus kappa = (rho / dt) c_v alpha_s / (1 - c_v alpha_s) driving u to the
-   * clumps' velocity u_s = U + omega x r, where alpha_s is the solid fraction (the
-   * clumps' sum, at most 1) and u_s their fraction-weighted mean. A first-order step
-   * then ends at u = (1 - c_v alpha_s) u_hat + c_v alpha_s u_s, with u_hat the
-   * velocity it would reach without the clumps: the paper's velocity correction
-   * (Eq. 23, c_v = 1) done inside the momentum solve, so that the projection that
-   * follows sees the constrained velocity (doc/method.md, "Particles in the flow").
-   * A stiffer kappa at small alpha_s would drag the fluid of the whole smoothing
-   * zone along and add its mass to the clump's.
+   * clumps, plus kappa = lambda m (rho / dt + mu / h^2) driving u to the clumps'
+   * velocity u_s = U + omega x r, with lambda = c_v / (1 - c_v), h the cell's edge and
+   * m the clumps' mask (SolidFraction::Share::mask: 0 outside the surface, 1 deeper
+   * than two smoothing half-widths; their sum, at most 1) and u_s the mask-weighted
+   * mean. Where m = 1 one step removes the share c_v of the difference u - u_s that
+   * it would otherwise leave, the paper's velocity correction (Eq. 23) inside the
+   * momentum solve, so that the projection that follows sees the constrained
+   * velocity. kappa does not vanish with the step: the rigid region is the mask's
+   * support, inside the surface, at every step size (doc/method.md, "The rigid-body
+   * constraint").
    */
   template <int dim>
   class RigidBodyPenalty : public FluidCoefficients<dim>

@@ -36,11 +36,10 @@ namespace riprap {
    * Smoothing a sphere's surface adds about 0.39 eps^2 / R^2 of its volume (the second
    * moment of the smoothed delta), and the quadrature adds its own error: 0.6 % at 8
    * cells per diameter, which a density ratio of 1.01 turns into 60 % of the net
-   * weight. With the volume correction each clump's distance is offset by delta, one
-   * Newton step per update on V(delta) = V_clump with dV/ddelta the integral of
-   * |grad alpha_s|, so that the integral of alpha_s over the quadrature the fluid uses
-   * equals the clump's volume, and buoyancy and the fluid inside agree with the DEM's
-   * mass.
+   * weight. With the volume correction each clump's distance is offset by delta,
+   * Newton steps on V(delta) = V_clump with dV/ddelta the integral of |grad alpha_s|
+   * until the integral of alpha_s over the quadrature the fluid uses holds the clump's
+   * volume to 1e-12, so that buoyancy and the fluid inside agree with the DEM's mass.
    */
   template <int dim>
   class SolidFraction
@@ -54,6 +53,9 @@ namespace riprap {
       unsigned int           clump;
       double                 fraction;
       dealii::Tensor<1, dim> gradient;
+      /// The penalisation's mask: the same smoothed Heaviside one eps further in,
+      /// 0 outside the surface and 1 deeper than 2 eps.
+      double mask;
     };
 
     /// @p quadrature is the one the fluid assembles with.
@@ -76,6 +78,9 @@ namespace riprap {
     void evaluate(const CellIterator                    &cell,
                   const std::vector<dealii::Point<dim>> &points,
                   std::vector<std::vector<Share>>       &shares) const;
+
+    /// The edge length of @p cell as the smoothing sees it.
+    double cell_edge(const CellIterator &cell) const;
 
     /// U + omega x (x - X) of @p clump at @p point.
     dealii::Tensor<1, dim> rigid_velocity(unsigned int              clump,
