@@ -61,6 +61,46 @@ namespace riprap {
     return dt;
   }
 
+  namespace {
+    std::string particle_state_file(const std::string &prefix,
+                                    const MPI_Comm     communicator)
+    {
+      return prefix + "-particles-" +
+             std::to_string(dealii::Utilities::MPI::this_mpi_process(communicator));
+    }
+  } // namespace
+
+  void save_particle_state(const dem::ParticleSystem &system,
+                           const std::string         &prefix,
+                           const MPI_Comm             communicator)
+  {
+    std::ofstream out(particle_state_file(prefix, communicator), std::ios::binary);
+    system.save(out);
+    if (!out)
+      throw std::runtime_error("cannot write the particle checkpoint");
+  }
+
+  void load_particle_state(dem::ParticleSystem &system,
+                           const std::string   &prefix,
+                           const std::string   &directory,
+                           const ParameterFile &file,
+                           const MPI_Comm       communicator)
+  {
+    std::ifstream in(particle_state_file(prefix, communicator), std::ios::binary);
+    if (!in)
+      file.fail("simulation/resume",
+                "the checkpoint in " + directory +
+                  " has no particle state for this rank (written by fewer ranks?)");
+    try
+      {
+        system.load(in);
+      }
+    catch (const std::runtime_error &error)
+      {
+        file.fail("simulation/resume", error.what());
+      }
+  }
+
   void write_particle_points(const dem::ParticleSystem &system,
                              PointOutput               &clump_output,
                              PointOutput               &sphere_output)
@@ -379,15 +419,7 @@ namespace riprap {
   {
     CheckpointStore   store(control.output_directory, communicator);
     const std::string prefix = store.begin();
-    {
-      std::ofstream out(
-        prefix + "-particles-" +
-          std::to_string(dealii::Utilities::MPI::this_mpi_process(communicator)),
-        std::ios::binary);
-      system->save(out);
-      if (!out)
-        throw std::runtime_error("cannot write the particle checkpoint");
-    }
+    save_particle_state(*system, prefix, communicator);
     MPI_Barrier(communicator);
     std::map<std::string, std::string> values;
     values["time"]             = exact_text(system->time());
@@ -407,23 +439,9 @@ namespace riprap {
     if (!store.exists())
       file.fail("simulation/resume",
                 "there is no checkpoint in " + control.output_directory);
-    const auto    values = store.latest_values();
-    std::ifstream in(
-      store.latest_mesh_prefix() + "-particles-" +
-        std::to_string(dealii::Utilities::MPI::this_mpi_process(communicator)),
-      std::ios::binary);
-    if (!in)
-      file.fail("simulation/resume",
-                "the checkpoint in " + control.output_directory +
-                  " has no particle state for this rank (written by fewer ranks?)");
-    try
-      {
-        system->load(in);
-      }
-    catch (const std::runtime_error &error)
-      {
-        file.fail("simulation/resume", error.what());
-      }
+    const auto values = store.latest_values();
+    load_particle_state(
+      *system, store.latest_mesh_prefix(), control.output_directory, file, communicator);
     steps            = std::stoul(values.at("step"));
     next_output_time = std::stod(values.at("next output time"));
     next_csv_time    = std::stod(values.at("next csv time"));

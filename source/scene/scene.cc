@@ -11,7 +11,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <numeric>
@@ -476,21 +475,11 @@ namespace riprap {
     triangulation.load(store.latest_mesh_prefix());
     if (particles)
       {
-        std::ifstream in(store.latest_mesh_prefix() + "-particles-" +
-                           std::to_string(Utilities::MPI::this_mpi_process(communicator)),
-                         std::ios::binary);
-        if (!in)
-          file.fail("simulation/resume",
-                    "the checkpoint in " + control.output_directory +
-                      " has no particle state for this rank (written by fewer ranks?)");
-        try
-          {
-            particles->load(in);
-          }
-        catch (const std::runtime_error &error)
-          {
-            file.fail("simulation/resume", error.what());
-          }
+        load_particle_state(*particles,
+                            store.latest_mesh_prefix(),
+                            control.output_directory,
+                            file,
+                            communicator);
         coupling->restore_history(numbers_of(values.at("coupling history")));
         // The fluid may evaluate its coefficients as it takes the mesh back.
         coupling->locate();
@@ -551,13 +540,7 @@ namespace riprap {
     values["fluid history"] = numbers_text(flow->history());
     if (particles)
       {
-        std::ofstream out(
-          prefix + "-particles-" +
-            std::to_string(Utilities::MPI::this_mpi_process(communicator)),
-          std::ios::binary);
-        particles->save(out);
-        if (!out)
-          throw std::runtime_error("cannot write the particle checkpoint");
+        save_particle_state(*particles, prefix, communicator);
         values["coupling history"] = numbers_text(coupling->history());
       }
     values["output records"] = output_records_text(field_output->records());

@@ -80,6 +80,18 @@ namespace riprap {
                        const dem::ParticleSystem     &system,
                        const ParameterFile           &file);
 
+  /// This rank's particle state beside a checkpoint's mesh files (@p prefix).
+  void save_particle_state(const dem::ParticleSystem &system,
+                           const std::string         &prefix,
+                           MPI_Comm                   communicator);
+  /// Read it back; an InputError about 'simulation/resume' when this rank's state is
+  /// missing from the checkpoint in @p directory or does not fit the scene.
+  void load_particle_state(dem::ParticleSystem &system,
+                           const std::string   &prefix,
+                           const std::string   &directory,
+                           const ParameterFile &file,
+                           MPI_Comm             communicator);
+
   /// The clumps and their sub-spheres as point clouds at the system's time (rank 0).
   void write_particle_points(const dem::ParticleSystem &system,
                              PointOutput               &clump_output,
