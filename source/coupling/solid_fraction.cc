@@ -98,7 +98,7 @@ namespace riprap {
   template <int dim>
   double SolidFraction<dim>::cell_epsilon(const CellIterator &cell) const
   {
-    return 0.5 * smoothing_cells * std::pow(cell->measure(), 1.0 / dim);
+    return 0.5 * smoothing_cells * cell_edge(cell);
   }
 
   template <int dim>
@@ -161,7 +161,7 @@ namespace riprap {
         largest_edge = 0;
         for (const auto &cell : triangulation.active_cell_iterators())
           if (cell->is_locally_owned())
-            largest_edge = std::max(largest_edge, std::pow(cell->measure(), 1.0 / dim));
+            largest_edge = std::max(largest_edge, cell_edge(cell));
         largest_edge =
           dealii::Utilities::MPI::max(largest_edge, triangulation.get_communicator());
         mesh_changed = false;
