@@ -1,34 +1,18 @@
+#include <riprap/coupling/eigen_vectors.h>
 #include <riprap/coupling/hydrodynamic_loads.h>
 
 #include <deal.II/base/mpi.h>
 
 namespace riprap {
   namespace {
-    template <int dim>
-    Eigen::Vector3d to_eigen(const dealii::Tensor<1, dim> &t)
-    {
-      Eigen::Vector3d x = Eigen::Vector3d::Zero();
-      for (unsigned int d = 0; d < dim; ++d)
-        x[d] = t[d];
-      return x;
-    }
-
     /// The sum over the ranks of every vector of @p vectors, in place.
     void sum_over_ranks(std::vector<std::vector<Eigen::Vector3d> *> vectors,
                         const MPI_Comm                              communicator)
     {
       std::vector<double> buffer;
-      for (const auto *list : vectors)
-        for (const auto &v : *list)
-          buffer.insert(buffer.end(), {v[0], v[1], v[2]});
+      append_vectors({vectors.begin(), vectors.end()}, buffer);
       dealii::Utilities::MPI::sum(buffer, communicator, buffer);
-      unsigned int i = 0;
-      for (auto *list : vectors)
-        for (auto &v : *list)
-          {
-            v = Eigen::Vector3d(buffer[i], buffer[i + 1], buffer[i + 2]);
-            i += 3;
-          }
+      read_vectors(buffer, 0, vectors.front()->size(), vectors);
     }
   } // namespace
 
@@ -71,8 +55,8 @@ namespace riprap {
           const dealii::FEValues<dim>                                     &fe_values,
           const typename NavierStokesProjection<dim>::PointFields         &fields) {
         const auto &points = fe_values.get_quadrature_points();
-        penalty.evaluate(cell, quadrature, points, time, values);
         solids.evaluate(cell, points, shares);
+        penalty.evaluate_with(cell, quadrature, points, time, shares, values);
         for (unsigned int q = 0; q < points.size(); ++q)
           {
             double mask = 0;
@@ -163,14 +147,13 @@ namespace riprap {
   std::vector<double> HydrodynamicLoads<dim>::history() const
   {
     std::vector<double> values;
-    for (const auto *list : {&exchange.force,
-                             &exchange.torque,
-                             &stress.force,
-                             &stress.torque,
-                             &inner_momentum,
-                             &inner_angular_momentum})
-      for (const auto &v : *list)
-        values.insert(values.end(), {v[0], v[1], v[2]});
+    append_vectors({&exchange.force,
+                    &exchange.torque,
+                    &stress.force,
+                    &stress.torque,
+                    &inner_momentum,
+                    &inner_angular_momentum},
+                   values);
     return values;
   }
 
@@ -180,21 +163,15 @@ namespace riprap {
     const unsigned int n = values.size() / 18;
     AssertThrow(values.size() == 18 * n,
                 dealii::ExcMessage("the checkpoint's clump loads are incomplete"));
-    unsigned int i = 0;
-    for (auto *list : {&exchange.force,
-                       &exchange.torque,
-                       &stress.force,
-                       &stress.torque,
-                       &inner_momentum,
-                       &inner_angular_momentum})
-      {
-        list->resize(n);
-        for (auto &v : *list)
-          {
-            v = Eigen::Vector3d(values[i], values[i + 1], values[i + 2]);
-            i += 3;
-          }
-      }
+    read_vectors(values,
+                 0,
+                 n,
+                 {&exchange.force,
+                  &exchange.torque,
+                  &stress.force,
+                  &stress.torque,
+                  &inner_momentum,
+                  &inner_angular_momentum});
   }
 
   template class HydrodynamicLoads<2>;

@@ -1,3 +1,4 @@
+#include <riprap/coupling/eigen_vectors.h>
 #include <riprap/coupling/resolved_coupling.h>
 
 #include <algorithm>
@@ -206,9 +207,7 @@ namespace riprap {
   std::vector<double> ResolvedCoupling<dim>::history() const
   {
     std::vector<double> values{previous_dt};
-    for (const auto *list : {&previous_velocity, &previous_omega})
-      for (const auto &v : *list)
-        values.insert(values.end(), {v[0], v[1], v[2]});
+    append_vectors({&previous_velocity, &previous_omega}, values);
     const auto of_loads = loads->history();
     values.insert(values.end(), of_loads.begin(), of_loads.end());
     return values;
@@ -220,17 +219,9 @@ namespace riprap {
     const unsigned int n = particles.clumps().size();
     AssertThrow(values.size() >= 1 + 6 * n,
                 dealii::ExcMessage("the checkpoint's coupling history is incomplete"));
-    previous_dt    = values[0];
-    unsigned int i = 1;
-    for (auto *list : {&previous_velocity, &previous_omega})
-      {
-        list->resize(n);
-        for (auto &v : *list)
-          {
-            v = Eigen::Vector3d(values[i], values[i + 1], values[i + 2]);
-            i += 3;
-          }
-      }
+    previous_dt = values[0];
+    const unsigned int i =
+      read_vectors(values, 1, n, {&previous_velocity, &previous_omega});
     loads->restore_history(std::vector<double>(values.begin() + i, values.end()));
   }
 

@@ -25,10 +25,25 @@ namespace riprap {
     const double                                                     time,
     typename FluidCoefficients<dim>::Values                         &values) const
   {
+    // Only cells near a clump need the shares: this runs for every cell of every
+    // assembly.
+    if (solids.near_clump(cell))
+      solids.evaluate(cell, points, shares);
+    evaluate_with(cell, unit_points, points, time, shares, values);
+  }
+
+  template <int dim>
+  void RigidBodyPenalty<dim>::evaluate_with(
+    const typename dealii::Triangulation<dim>::active_cell_iterator    &cell,
+    const dealii::Quadrature<dim>                                      &unit_points,
+    const std::vector<dealii::Point<dim>>                              &points,
+    const double                                                        time,
+    const std::vector<std::vector<typename SolidFraction<dim>::Share>> &shares,
+    typename FluidCoefficients<dim>::Values                            &values) const
+  {
     fluid->evaluate(cell, unit_points, points, time, values);
     if (!solids.near_clump(cell))
       return;
-    solids.evaluate(cell, points, shares);
     const double edge      = solids.cell_edge(cell);
     const double stiffness = relaxation / (1 - relaxation);
     for (unsigned int q = 0; q < points.size(); ++q)

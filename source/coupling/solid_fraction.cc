@@ -1,3 +1,4 @@
+#include <riprap/coupling/eigen_vectors.h>
 #include <riprap/coupling/solid_fraction.h>
 
 #include <deal.II/base/bounding_box.h>
@@ -29,24 +30,6 @@ namespace riprap {
   }
 
   namespace {
-    template <int dim>
-    Eigen::Vector3d to_eigen(const dealii::Point<dim> &point)
-    {
-      Eigen::Vector3d x = Eigen::Vector3d::Zero();
-      for (unsigned int d = 0; d < dim; ++d)
-        x[d] = point[d];
-      return x;
-    }
-
-    template <int dim>
-    dealii::Tensor<1, dim> to_tensor(const Eigen::Vector3d &x)
-    {
-      dealii::Tensor<1, dim> t;
-      for (unsigned int d = 0; d < dim; ++d)
-        t[d] = x[d];
-      return t;
-    }
-
     /// The distance from @p x to the nearest point of @p box (0 inside).
     template <int dim>
     double distance_to_box(const Eigen::Vector3d &x, const dealii::BoundingBox<dim> &box)

@@ -568,10 +568,16 @@ namespace riprap::dem {
 
   double ParticleSystem::kinetic_energy() const
   {
+    // The clumps' own: the angular momentum carried includes an added moment.
     double energy = 0;
-    for (const auto &clump : clump_list)
-      energy += 0.5 * types[clump.type].mass * clump.velocity.squaredNorm() +
-                0.5 * clump.angular_velocity.dot(clump.angular_momentum);
+    for (std::size_t c = 0; c < clump_list.size(); ++c)
+      {
+        const Clump &clump = clump_list[c];
+        energy +=
+          0.5 * types[clump.type].mass * clump.velocity.squaredNorm() +
+          0.5 * clump.angular_velocity.dot(clump.angular_momentum -
+                                           added_moment[c] * clump.angular_velocity);
+      }
     return energy;
   }
 
@@ -648,9 +654,12 @@ namespace riprap::dem {
   Eigen::Vector3d ParticleSystem::angular_momentum() const
   {
     Eigen::Vector3d total = Eigen::Vector3d::Zero();
-    for (const auto &clump : clump_list)
-      total += clump.angular_momentum +
-               types[clump.type].mass * clump.position.cross(clump.velocity);
+    for (std::size_t c = 0; c < clump_list.size(); ++c)
+      {
+        const Clump &clump = clump_list[c];
+        total += clump.angular_momentum - added_moment[c] * clump.angular_velocity +
+                 types[clump.type].mass * clump.position.cross(clump.velocity);
+      }
     return total;
   }
 } // namespace riprap::dem

@@ -103,10 +103,26 @@ namespace riprap {
   }
 
   template <int dim>
-  void AdaptiveRefinement<dim>::add_band(const std::string &name, const Band &band)
+  typename AdaptiveRefinement<dim>::BandWidth AdaptiveRefinement<dim>::free_surface_band()
+    const
+  {
+    return {free_surface_band_cells, bands_look_ahead};
+  }
+
+  template <int dim>
+  typename AdaptiveRefinement<dim>::BandWidth AdaptiveRefinement<dim>::particle_band()
+    const
+  {
+    return {particle_band_cells, true};
+  }
+
+  template <int dim>
+  void AdaptiveRefinement<dim>::add_band(const std::string &name,
+                                         const BandWidth   &width,
+                                         const Band        &band)
   {
     if (std::find(requested.begin(), requested.end(), name) != requested.end())
-      bands.emplace_back(name, band);
+      bands.push_back({name, width, band});
   }
 
   template <int dim>
@@ -121,7 +137,7 @@ namespace riprap {
                          return entry.first == name;
                        }) &&
           std::none_of(bands.begin(), bands.end(), [&](const auto &entry) {
-            return entry.first == name;
+            return entry.name == name;
           }))
         file.fail("refinement/indicators",
                   "the indicator '" + name + "' needs a module this scene does not have");
@@ -171,12 +187,11 @@ namespace riprap {
         dealii::Vector<float> band(triangulation.n_active_cells());
         for (const auto &entry : bands)
           {
-            band                 = 0;
-            const bool particles = entry.first == "particle surface";
-            entry.second(particles ? particle_band_cells : free_surface_band_cells,
-                         maximum_level,
-                         bands_look_ahead || particles ? every * time_step : 0,
-                         band);
+            band = 0;
+            entry.band(entry.width.cells,
+                       maximum_level,
+                       entry.width.always_looks_ahead ? every * time_step : 0,
+                       band);
             for (unsigned int i = 0; i < band.size(); ++i)
               in_band[i] = std::max(in_band[i], band[i]);
           }

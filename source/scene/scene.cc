@@ -190,6 +190,7 @@ namespace riprap {
     });
     if (two_phase)
       refinement.add_band("free surface",
+                          refinement.free_surface_band(),
                           [this](const unsigned int cells,
                                  const unsigned int level,
                                  const double       lookahead,
@@ -198,6 +199,7 @@ namespace riprap {
                           });
     if (particles)
       refinement.add_band("particle surface",
+                          refinement.particle_band(),
                           [this](const unsigned int cells,
                                  const unsigned int level,
                                  const double       lookahead,
@@ -786,12 +788,6 @@ namespace riprap {
   const PhaseField<dim> *Scene<dim>::phase_field() const
   {
     return phase.get();
-  }
-
-  template <int dim>
-  const dem::ParticleSystem *Scene<dim>::particle_system() const
-  {
-    return particles.get();
   }
 
   template <int dim>

@@ -38,6 +38,15 @@ namespace riprap {
                   double                                   time,
                   typename FluidCoefficients<dim>::Values &values) const override;
 
+    /// The same with the clumps' @p shares at the points already evaluated.
+    void evaluate_with(
+      const typename dealii::Triangulation<dim>::active_cell_iterator    &cell,
+      const dealii::Quadrature<dim>                                      &unit_points,
+      const std::vector<dealii::Point<dim>>                              &points,
+      double                                                              time,
+      const std::vector<std::vector<typename SolidFraction<dim>::Share>> &shares,
+      typename FluidCoefficients<dim>::Values                            &values) const;
+
     bool      uniform_viscosity() const override;
     bool      uniform_density() const override;
     bool      continuous_density() const override;

@@ -160,9 +160,10 @@ namespace riprap::dem {
     ContactStatistics      contact_statistics() const;
     const NeighbourSearch &neighbours() const;
 
-    /// Translational plus rotational kinetic energy.
+    /// Translational plus rotational kinetic energy of the clumps (without added
+    /// inertia).
     double kinetic_energy() const;
-    /// Total angular momentum about the origin.
+    /// Total angular momentum about the origin (without added inertia).
     Eigen::Vector3d angular_momentum() const;
 
     /// Seconds spent so far in neighbour search, contacts and integration.

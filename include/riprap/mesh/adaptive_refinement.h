@@ -36,10 +36,21 @@ namespace riprap {
     /// Indicators named in `indicators` that the scene can provide.
     void add_indicator(const std::string &name, const Indicator &indicator);
 
+    /// How wide a band is and whether it always looks ahead (else only with `bands
+    /// look ahead`).
+    struct BandWidth
+    {
+      unsigned int cells;
+      bool         always_looks_ahead;
+    };
+    /// The widths of the bands riprap knows, as the file sets them.
+    BandWidth free_surface_band() const;
+    BandWidth particle_band() const;
+
     /// A band named in `indicators` that the scene can provide: the cells in it are
     /// refined to `max level` and kept there; without a fraction-based indicator the
     /// cells outside every band are coarsened.
-    void add_band(const std::string &name, const Band &band);
+    void add_band(const std::string &name, const BandWidth &width, const Band &band);
 
     /// Check that every indicator asked for in the file was provided.
     void check_indicators(const ParameterFile &file) const;
@@ -64,9 +75,15 @@ namespace riprap {
     unsigned int                                   max_cells        = 0;
     std::vector<std::string>                       requested;
     std::vector<std::pair<std::string, Indicator>> indicators;
-    std::vector<std::pair<std::string, Band>>      bands;
-    unsigned int                                   free_surface_band_cells = 3;
-    unsigned int                                   particle_band_cells     = 3;
-    bool                                           bands_look_ahead        = false;
+    struct NamedBand
+    {
+      std::string name;
+      BandWidth   width;
+      Band        band;
+    };
+    std::vector<NamedBand> bands;
+    unsigned int           free_surface_band_cells = 3;
+    unsigned int           particle_band_cells     = 3;
+    bool                   bands_look_ahead        = false;
   };
 } // namespace riprap

@@ -62,10 +62,8 @@ namespace riprap {
     const NavierStokesProjection<dim> &fluid() const;
     /// The phase field; null in a single-phase scene.
     const PhaseField<dim> *phase_field() const;
-    /// The clumps; null in a scene without particles.
-    const dem::ParticleSystem *particle_system() const;
-    const CsvSeries           &time_series() const;
-    const TimeControl         &time() const;
+    const CsvSeries       &time_series() const;
+    const TimeControl     &time() const;
 
   private:
     int run_steps();
