@@ -9,6 +9,7 @@
 
 #include <boost/geometry/index/rtree.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -155,6 +156,8 @@ namespace riprap {
     near_cells.clear();
     clumps_of_near_cell.clear();
 
+    // The largest smoothing half-width at each clump bounds its volume correction.
+    std::vector<double> smoothing_at_clump(n, 0.0);
     for (unsigned int k = 0; k < n; ++k)
       {
         const double reach = bounding_radius[k] + std::max(offset[k], 0.0);
@@ -163,9 +166,11 @@ namespace riprap {
         // plus the cell's own smoothing; the tree was asked with the largest smoothing.
         for (const auto &[box, cell] : found)
           {
-            if (distance_to_box(clump_position[k], box) > reach + cell_epsilon(cell))
+            const double eps = cell_epsilon(cell);
+            if (distance_to_box(clump_position[k], box) > reach + eps)
               continue;
-            int &slot = slot_of_cell[cell->active_cell_index()];
+            smoothing_at_clump[k] = std::max(smoothing_at_clump[k], eps);
+            int &slot             = slot_of_cell[cell->active_cell_index()];
             if (slot < 0)
               {
                 slot = near_cells.size();
@@ -181,18 +186,25 @@ namespace riprap {
     if (!correct_volumes)
       return;
     // Newton steps until every clump's volume holds to 1e-12: from no offset a new
-    // clump takes about four, a clump that moved by a fraction of a cell one.
+    // clump takes about four, a clump that moved by a fraction of a cell one. On a
+    // resolved mesh the offset is a small fraction of the smoothing half-width; on a mesh
+    // too coarse for the clump (before the first adaptations) the quadrature cannot hold
+    // its volume, and the offset is kept within that half-width instead of running away.
     const auto converged = [&]() {
       for (unsigned int k = 0; k < n; ++k)
         if (std::abs(integrated[k] - volume[k]) > 1e-12 * volume[k])
           return false;
       return true;
     };
+    dealii::Utilities::MPI::max(
+      smoothing_at_clump, triangulation.get_communicator(), smoothing_at_clump);
     for (unsigned int step = 0; step < 8 && !converged(); ++step)
       {
         for (unsigned int k = 0; k < n; ++k)
           if (areas[k] > 0)
-            offset[k] += (volume[k] - integrated[k]) / areas[k];
+            offset[k] = std::clamp(offset[k] + (volume[k] - integrated[k]) / areas[k],
+                                   -smoothing_at_clump[k],
+                                   smoothing_at_clump[k]);
         integrate(integrated, areas);
       }
   }

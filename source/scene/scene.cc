@@ -144,9 +144,11 @@ namespace riprap {
       , pcout(std::cout, Utilities::MPI::this_mpi_process(communicator) == 0)
       , summary(file)
       , triangulation(communicator,
+                      // Not eliminate_refined_*_islands: the band around a clump
+                      // smaller than a coarse cell is such an island.
                       typename Triangulation<dim>::MeshSmoothing(
                         Triangulation<dim>::smoothing_on_refinement |
-                        Triangulation<dim>::smoothing_on_coarsening))
+                        Triangulation<dim>::do_not_produce_unrefined_islands))
   {
     parse_parameters(file);
     create_mesh(triangulation, mesh, file, control.resume);
