@@ -71,6 +71,12 @@ namespace riprap {
   }
 
   template <int dim>
+  bool RigidBodyPenalty<dim>::penalises() const
+  {
+    return true;
+  }
+
+  template <int dim>
   bool RigidBodyPenalty<dim>::uniform_density() const
   {
     return fluid->uniform_density();

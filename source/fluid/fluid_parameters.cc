@@ -58,7 +58,7 @@ namespace riprap {
       "Jacobi of the assembled matrix, or 'matrix-free': Jacobi, with the operator "
       "applied cell by cell by sum factorisation and no matrix built; 'auto': "
       "matrix-free where the density varies (the mass term dominates the operator at "
-      "the steps the free surface allows), AMG otherwise.");
+      "the steps the free surface allows) or clumps penalise it, AMG otherwise.");
     prm.declare_entry(
       "grad-div penalty",
       "auto",

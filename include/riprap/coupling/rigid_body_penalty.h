@@ -50,6 +50,7 @@ namespace riprap {
     bool      uniform_viscosity() const override;
     bool      uniform_density() const override;
     bool      continuous_density() const override;
+    bool      penalises() const override;
     DragLimit drag_limit() const override;
     double    reference_density() const override;
 

@@ -77,6 +77,12 @@ namespace riprap {
       return false;
     }
 
+    /// Whether some points carry an implicit penalisation (kappa > 0: the clumps).
+    virtual bool penalises() const
+    {
+      return false;
+    }
+
     /// With a continuous density: how the drag of the energy-consistent form is
     /// limited.
     virtual DragLimit drag_limit() const
