@@ -96,6 +96,20 @@ add_test(NAME scenes/rock_pile_long
 set_tests_properties(scenes/rock_pile_long PROPERTIES LABELS long
   ENVIRONMENT "${RIPRAP_TEST_ENV}" TIMEOUT ${TEST_TIME_LIMIT})
 
+# The paper's sphere-settling cases (Table 1) and the two spheres' drafting, kissing and
+# tumbling, ready scenes with their own checks (label long).
+file(GLOB validation_scenes ${CMAKE_SOURCE_DIR}/parameter_files/settling/*.prm
+     ${CMAKE_SOURCE_DIR}/parameter_files/dkt_two_spheres.prm)
+foreach(scene ${validation_scenes})
+  get_filename_component(name ${scene} NAME_WE)
+  set(test_dir ${CMAKE_CURRENT_BINARY_DIR}/scenes/${name}_long)
+  file(MAKE_DIRECTORY ${test_dir})
+  add_test(NAME scenes/${name}_long
+    COMMAND mpirun -np 2 $<TARGET_FILE:riprap> ${scene} WORKING_DIRECTORY ${test_dir})
+  set_tests_properties(scenes/${name}_long PROPERTIES LABELS long
+    ENVIRONMENT "${RIPRAP_TEST_ENV}" TIMEOUT ${TEST_TIME_LIMIT})
+endforeach()
+
 # A scene of particles only, interrupted and resumed, continues exactly.
 add_test(NAME io/dem_restart
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/io/check_dem_restart.sh $<TARGET_FILE:riprap>

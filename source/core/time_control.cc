@@ -93,10 +93,15 @@ namespace riprap {
       }
     else
       dt = std::min(dt, other_limit);
-    // Land on the end time instead of overshooting it or leaving a sliver.
+    // Land on the end time instead of overshooting it or leaving a sliver; an adaptive
+    // run takes the last two steps alike, since a last step far shorter than the one
+    // before upsets BDF2 and the pressure (a sphere's force jumped by a third after a
+    // step of a fifth of the last).
     const double remaining = end_time - time;
     if (dt >= remaining * (1 - 1e-12) || remaining - dt < 1e-3 * dt)
       dt = remaining;
+    else if (fixed_step == 0 && remaining < 2 * dt)
+      dt = remaining / 2;
     return dt;
   }
 

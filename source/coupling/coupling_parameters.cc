@@ -31,8 +31,18 @@ namespace riprap {
       Double(0, 0.999999),
       "c_v: the share of the difference between the fluid's and the clump's velocity "
       "that one momentum step removes inside the clump; the penalisation is kappa = "
-      "c_v / (1 - c_v) m (rho / dt + mu / h^2) with m the clump's mask (1 deeper than "
-      "one smoothing width inside the surface, 0 outside it).");
+      "c_v / (1 - c_v) m (rho / dt + mu / h^2) with m the clump's mask (see 'mask "
+      "offset').");
+    prm.declare_entry(
+      "mask offset",
+      "1",
+      Double(0, 1),
+      "Where the penalisation's mask m, the smoothed Heaviside of the solid fraction, is "
+      "centred, in smoothing half-widths inside the clump's surface: 1 holds it inside "
+      "the surface (0 outside it, 1 deeper than one smoothing width), 0 centres it on "
+      "the surface as the solid fraction is. The flow sees the surface about where m = "
+      "1/2: at 8 cells per diameter and Re < 1, 1 settles a sphere 12 % faster than the "
+      "standard drag curve, 0 about 3 % slower (doc/validation.md).");
     prm.declare_entry(
       "added mass coefficient",
       "1",
@@ -65,6 +75,7 @@ namespace riprap {
                                                               : Force::momentum_exchange;
     dem_substeps    = prm.get_integer("dem substeps");
     smoothing_cells = prm.get_double("smoothing width");
+    mask_offset     = prm.get_double("mask offset");
     relaxation      = prm.get_double("penalty relaxation");
     correct_volumes = prm.get_bool("volume correction");
     time_series_clumps = prm.get_integer("time series clumps");

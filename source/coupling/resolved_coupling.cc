@@ -28,6 +28,7 @@ namespace riprap {
                mapping,
                quadrature,
                parameters.smoothing_cells,
+               parameters.mask_offset,
                parameters.correct_volumes)
       , gravity(gravity)
       , reference_density(reference_density)

@@ -66,11 +66,13 @@ namespace riprap {
     const dealii::Mapping<dim>                              &mapping,
     const dealii::Quadrature<dim>                           &quadrature,
     const double                                             smoothing_cells,
+    const double                                             mask_offset,
     const bool                                               correct_volumes)
       : triangulation(triangulation)
       , mapping(mapping)
       , quadrature(quadrature)
       , smoothing_cells(smoothing_cells)
+      , mask_offset(mask_offset)
       , correct_volumes(correct_volumes)
       , cache(triangulation, mapping)
   {
@@ -186,22 +188,38 @@ namespace riprap {
     if (!correct_volumes)
       return;
     // Newton steps until every clump's volume holds to 1e-12: from no offset a new
-    // clump takes about four, a clump that moved by a fraction of a cell one. On a
-    // resolved mesh the offset is a small fraction of the smoothing half-width; on a mesh
-    // too coarse for the clump (before the first adaptations) the quadrature cannot hold
-    // its volume, and the offset is kept within that half-width instead of running away.
+    // clump takes about four, a clump that moved by a fraction of a cell one. Only
+    // clumps with more than 3 cells across their volume-equivalent diameter are
+    // corrected: on a coarser mesh (before the first adaptations) the quadrature cannot
+    // hold a clump's volume, and an offset found there would run away or, carried to
+    // the next mesh, widen the band around it. Even resolved, the offset is a small
+    // fraction of the smoothing half-width and kept within it.
+    dealii::Utilities::MPI::max(
+      smoothing_at_clump, triangulation.get_communicator(), smoothing_at_clump);
+    std::vector<bool> resolved(n);
+    bool              removed = false;
+    for (unsigned int k = 0; k < n; ++k)
+      {
+        const double radius = std::cbrt(3 * volume[k] / (4 * dealii::numbers::PI));
+        resolved[k]         = smoothing_at_clump[k] < radius / 3;
+        if (!resolved[k] && offset[k] != 0)
+          {
+            offset[k] = 0;
+            removed   = true;
+          }
+      }
+    if (removed)
+      integrate(integrated, areas);
     const auto converged = [&]() {
       for (unsigned int k = 0; k < n; ++k)
-        if (std::abs(integrated[k] - volume[k]) > 1e-12 * volume[k])
+        if (resolved[k] && std::abs(integrated[k] - volume[k]) > 1e-12 * volume[k])
           return false;
       return true;
     };
-    dealii::Utilities::MPI::max(
-      smoothing_at_clump, triangulation.get_communicator(), smoothing_at_clump);
     for (unsigned int step = 0; step < 8 && !converged(); ++step)
       {
         for (unsigned int k = 0; k < n; ++k)
-          if (areas[k] > 0)
+          if (resolved[k] && areas[k] > 0)
             offset[k] = std::clamp(offset[k] + (volume[k] - integrated[k]) / areas[k],
                                    -smoothing_at_clump[k],
                                    smoothing_at_clump[k]);
@@ -329,7 +347,7 @@ namespace riprap {
             shares[q].push_back({k,
                                  fraction,
                                  -smoothed_delta(s, eps) * to_tensor<dim>(normal),
-                                 smoothed_heaviside(s - eps, eps)});
+                                 smoothed_heaviside(s - mask_offset * eps, eps)});
         }
   }
 

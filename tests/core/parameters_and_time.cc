@@ -63,15 +63,17 @@ int main()
   out << "growth-limited step " << limited << '\n';
   time.advance(limited);
   // A slow flow: the CFL allows huge steps, growth and 'max time step' bound them.
-  double largest = 0;
+  // The end time is not a whole number of those steps: the last two share the rest.
+  double largest = 0, before_last = 0;
   while (!time.finished() && time.step_number() < 100000)
     {
       const double dt = time.next_step(1e-6);
       largest         = std::max(largest, dt);
+      before_last     = time.previous_step();
       time.advance(dt);
     }
   out << "largest step " << largest << '\n';
   out << "finished at t = " << time.current_time() << " after " << time.step_number()
-      << " steps, last step " << time.previous_step() << '\n';
+      << " steps, last two steps " << before_last << ' ' << time.previous_step() << '\n';
   return 0;
 }

@@ -56,7 +56,8 @@ namespace {
     Measured   measured{};
     for (const bool correct : {false, true})
       {
-        riprap::SolidFraction<3> solids(triangulation, mapping, quadrature, 1.0, correct);
+        riprap::SolidFraction<3> solids(
+          triangulation, mapping, quadrature, 1.0, 1.0, correct);
         solids.update(system);
         const double error =
           std::abs(solids.integrated_volumes()[0] / solids.clump_volumes()[0] - 1);

@@ -20,6 +20,7 @@ namespace riprap {
     Force        force           = Force::momentum_exchange;
     unsigned int dem_substeps    = 0; ///< 0: as many as the DEM step needs
     double       smoothing_cells = 1;
+    double       mask_offset     = 1; ///< the mask's centre inside the surface, in eps
     double       relaxation      = 0.99;
     double       added_mass      = 1; ///< C_V of the virtual mass
     bool         correct_volumes = true;

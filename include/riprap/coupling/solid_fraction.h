@@ -53,8 +53,8 @@ namespace riprap {
       unsigned int           clump;
       double                 fraction;
       dealii::Tensor<1, dim> gradient;
-      /// The penalisation's mask: the same smoothed Heaviside one eps further in,
-      /// 0 outside the surface and 1 deeper than 2 eps.
+      /// The penalisation's mask: the same smoothed Heaviside centred `mask_offset`
+      /// eps further in (with 1: 0 outside the surface and 1 deeper than 2 eps).
       double mask;
     };
 
@@ -63,6 +63,7 @@ namespace riprap {
                   const dealii::Mapping<dim>                              &mapping,
                   const dealii::Quadrature<dim>                           &quadrature,
                   double smoothing_cells,
+                  double mask_offset,
                   bool   correct_volumes);
 
     /// Find the cells near every clump at its current position and, with the volume
@@ -125,6 +126,7 @@ namespace riprap {
     const dealii::Mapping<dim>                              &mapping;
     const dealii::Quadrature<dim>                            quadrature;
     const double                                             smoothing_cells;
+    const double                                             mask_offset;
     const bool                                               correct_volumes;
     dealii::GridTools::Cache<dim>                            cache;
     boost::signals2::scoped_connection                       mesh_connection;
