@@ -14,12 +14,11 @@ namespace riprap {
    * velocity u_s = U + omega x r, with lambda = c_v / (1 - c_v), h the cell's edge and
    * m the clumps' mask (SolidFraction::Share::mask, by default 0 outside the surface
    * and 1 deeper than two smoothing half-widths; their sum, at most 1) and u_s the
-   * mask-weighted
-   * mean. Where m = 1 one step removes the share c_v of the difference u - u_s that
-   * it would otherwise leave, the paper's velocity correction (Eq. 23) inside the
-   * momentum solve, so that the projection that follows sees the constrained
-   * velocity. kappa does not vanish with the step: the rigid region is the mask's
-   * support at every step size (doc/method.md, "The rigid-body constraint").
+   * mask-weighted mean. Where m = 1 one step removes the share c_v of the difference
+   * u - u_s that it would otherwise leave, the paper's velocity correction (Eq. 23)
+   * inside the momentum solve, so that the projection that follows sees the
+   * constrained velocity. kappa does not vanish with the step: the rigid region is the
+   * mask's support at every step size (doc/method.md, "The rigid-body constraint").
    */
   template <int dim>
   class RigidBodyPenalty : public FluidCoefficients<dim>
