@@ -96,7 +96,7 @@ namespace riprap {
     // Land on the end time instead of overshooting it or leaving a sliver; an adaptive
     // run takes the last two steps alike, since a last step far shorter than the one
     // before upsets BDF2 and the pressure (a sphere's force jumped by a third after a
-    // step of a fifth of the last).
+    // step of 7.7e-5 s that followed steps of 4.4 ms).
     const double remaining = end_time - time;
     if (dt >= remaining * (1 - 1e-12) || remaining - dt < 1e-3 * dt)
       dt = remaining;

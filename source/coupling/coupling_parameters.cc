@@ -42,7 +42,8 @@ namespace riprap {
       "the surface (0 outside it, 1 deeper than one smoothing width), 0 centres it on "
       "the surface as the solid fraction is. The flow sees the surface about where m = "
       "1/2: at 8 cells per diameter and Re < 1, 1 settles a sphere 12 % faster than the "
-      "standard drag curve, 0 about 4 % slower in a box of 40 diameters, but below 1 a "
+      "standard drag curve, 0 5 % slower after 1 s (still rising) in a box of 40 "
+      "diameters, but below 1 a "
       "sphere lighter than the fluid was unstable (doc/validation.md).");
     prm.declare_entry(
       "added mass coefficient",

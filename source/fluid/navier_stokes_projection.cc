@@ -196,8 +196,9 @@ namespace riprap {
                  (parameters.no_slip_walls == Walls::automatic && varying);
     // Where the density varies the mass term dominates the operator. Around clumps the
     // band moves the mesh every few steps and the step changes, so that an AMG
-    // hierarchy is rebuilt nearly every step: Jacobi without a matrix took a seventh
-    // of its time for a settling sphere, in water and in glycerol (doc/method.md).
+    // hierarchy is rebuilt nearly every step: Jacobi without a matrix took a sixth to a
+    // seventh of its time for a settling sphere, in water and in glycerol
+    // (doc/method.md).
     using Choice                 = FluidParameters::MomentumPreconditioner;
     momentum_preconditioner_kind = parameters.momentum_preconditioner != Choice::automatic
                                      ? parameters.momentum_preconditioner
