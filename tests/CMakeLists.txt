@@ -4,6 +4,8 @@ set(TEST_LIBRARIES riprap_lib)
 set(TEST_TARGET riprap)
 set(TEST_MPI_RANK_LIMIT 2)
 set(TEST_TIME_LIMIT 900)
+# The validation scenes of parameter_files/ (label long) run up to 15 minutes each.
+set(VALIDATION_TIME_LIMIT 1800)
 # Tests that reuse the ready scenes of parameter_files/ find them here.
 add_compile_definitions(RIPRAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
@@ -96,10 +98,13 @@ add_test(NAME scenes/rock_pile_long
 set_tests_properties(scenes/rock_pile_long PROPERTIES LABELS long
   ENVIRONMENT "${RIPRAP_TEST_ENV}" TIMEOUT ${TEST_TIME_LIMIT})
 
-# The paper's sphere-settling cases (Table 1) and the two spheres' drafting, kissing and
-# tumbling, ready scenes with their own checks (label long).
+# The paper's settling cases (Table 1, its clumps and disks), the two spheres' drafting,
+# kissing and tumbling, and spheres at the extremes of the Reynolds number: ready scenes
+# with their own checks, on 2 ranks (label long).
 file(GLOB validation_scenes ${CMAKE_SOURCE_DIR}/parameter_files/settling/*.prm
-     ${CMAKE_SOURCE_DIR}/parameter_files/dkt_two_spheres.prm)
+     ${CMAKE_SOURCE_DIR}/parameter_files/disks/*.prm
+     ${CMAKE_SOURCE_DIR}/parameter_files/dkt_two_spheres.prm
+     ${CMAKE_CURRENT_SOURCE_DIR}/extremes/*.prm)
 foreach(scene ${validation_scenes})
   get_filename_component(name ${scene} NAME_WE)
   set(test_dir ${CMAKE_CURRENT_BINARY_DIR}/scenes/${name}_long)
@@ -107,7 +112,7 @@ foreach(scene ${validation_scenes})
   add_test(NAME scenes/${name}_long
     COMMAND mpirun -np 2 $<TARGET_FILE:riprap> ${scene} WORKING_DIRECTORY ${test_dir})
   set_tests_properties(scenes/${name}_long PROPERTIES LABELS long
-    ENVIRONMENT "${RIPRAP_TEST_ENV}" TIMEOUT ${TEST_TIME_LIMIT})
+    ENVIRONMENT "${RIPRAP_TEST_ENV}" TIMEOUT ${VALIDATION_TIME_LIMIT})
 endforeach()
 
 # A scene of particles only, interrupted and resumed, continues exactly.

@@ -103,6 +103,35 @@ end
 )";
   }
 
+  /// The closed glycerol box of the coupling tests (Shen et al. 2022, Table 1, case 1
+  /// fluid: 1260 kg/m^3, 1.5 Pa s): 5 x 5 x 10 cm on 4 x 4 x 8 coarse cells with walls
+  /// all round, refined 3 levels around the clumps (6.4 cells per 10 mm diameter).
+  inline std::string glycerol_box()
+  {
+    std::string text = R"(
+subsection mesh
+  set box = 0, 0, 0 : 0.05, 0.05, 0.1
+  set repetitions = 4, 4, 8
+)";
+    for (unsigned int id = 0; id < 6; ++id)
+      text += "  subsection boundary " + std::to_string(id) +
+              "\n    set condition = wall\n  end\n";
+    return text + R"(end
+subsection refinement
+  set every = 2
+  set max level = 3
+  set indicators = particle surface
+  set particle band cells = 2
+end
+subsection fluid
+  set density = 1260
+  set viscosity = 1.5
+  set gravity = 0, 0, -9.81
+  set linear tolerance = 1e-12
+end
+)";
+  }
+
   /// Whether two CSV time series have the same rows, each number to @p tolerance
   /// relative (absolute below 1); the wall time and the iteration counts, which
   /// depend on the machine and the partition, are left out. Differences are logged.

@@ -66,7 +66,9 @@ namespace riprap {
                       "The first this many clumps each have columns in the CSV "
                       "(clump_<k>_position_x, ..._velocity_, ..._angular_velocity_, "
                       "..._exchange_force_, ..._stress_force_, ..._exchange_torque_, "
-                      "..._stress_torque_).");
+                      "..._stress_torque_, ..._contact_force_: the DEM's contact "
+                      "force at the end of the step); the column contacts counts the "
+                      "touching sub-sphere pairs, clump-clump and clump-wall.");
   }
 
   void CouplingParameters::parse_parameters(const ParameterFile &file)

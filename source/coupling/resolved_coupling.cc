@@ -169,11 +169,13 @@ namespace riprap {
                                    "exchange_force",
                                    "stress_force",
                                    "exchange_torque",
-                                   "stress_torque"})
+                                   "stress_torque",
+                                   "contact_force"})
         for (const char axis : {'x', 'y', 'z'})
           columns.push_back("clump_" + std::to_string(k) + "_" + quantity + "_" + axis);
     columns.emplace_back("solid_cells");
     columns.emplace_back("solid_volume_error");
+    columns.emplace_back("contacts");
     return columns;
   }
 
@@ -192,7 +194,8 @@ namespace riprap {
                                          loads->momentum_exchange().force[k],
                                          loads->stress_divergence().force[k],
                                          loads->momentum_exchange().torque[k],
-                                         loads->stress_divergence().torque[k]})
+                                         loads->stress_divergence().torque[k],
+                                         clump.contact_force})
           row.insert(row.end(), {v[0], v[1], v[2]});
       }
     row.push_back(dealii::Utilities::MPI::sum<double>(solids.cells().size(),
@@ -202,6 +205,8 @@ namespace riprap {
       worst = std::max(
         worst, std::abs(solids.integrated_volumes()[k] / solids.clump_volumes()[k] - 1));
     row.push_back(worst);
+    // Collective: the contacts are counted over all ranks.
+    row.push_back(particles.contact_statistics().sphere_contacts);
   }
 
   template <int dim>

@@ -40,6 +40,29 @@ namespace riprap::dem {
       return Eigen::Vector3d(v[0], v[1], v[2]);
     }
 
+    /// 'angle [degrees], axis x, y, z' as a rotation.
+    Eigen::Quaterniond parse_orientation(const ParameterFile &file,
+                                         const std::string   &key_path,
+                                         const std::string   &text)
+    {
+      const std::string   expected = "expected 'angle [degrees], axis x, y, z'";
+      std::vector<double> v;
+      try
+        {
+          v = parse_numbers(text);
+        }
+      catch (const std::exception &)
+        {
+          file.fail(key_path, expected);
+        }
+      if (v.size() != 4)
+        file.fail(key_path, expected);
+      const Eigen::Vector3d axis(v[1], v[2], v[3]);
+      if (axis.norm() == 0)
+        file.fail(key_path, "the axis of the turn must not be zero");
+      return Eigen::Quaterniond(Eigen::AngleAxisd(v[0] * M_PI / 180, axis.normalized()));
+    }
+
     Eigen::Quaterniond random_orientation(std::mt19937 &generator)
     {
       std::normal_distribution<double> normal(0, 1);
@@ -190,8 +213,13 @@ namespace riprap::dem {
         prm.declare_entry("random orientation",
                           "true",
                           Bool(),
-                          "Turn each clump to a random orientation (otherwise the "
-                          "template's own).");
+                          "Turn each clump to a random orientation (otherwise to "
+                          "'orientation').");
+        prm.declare_entry("orientation",
+                          "0, 0, 0, 1",
+                          Anything(),
+                          "With random orientation = false: the turn of each clump from "
+                          "its template's frame, 'angle [degrees], axis x, y, z'.");
         prm.declare_entry("velocity", "0, 0, 0", Anything(), "Initial velocity [m/s].");
         prm.declare_entry("positions",
                           "",
@@ -355,6 +383,8 @@ namespace riprap::dem {
         insertion.spacing            = prm.get_double("spacing");
         insertion.seed               = prm.get_integer("seed");
         insertion.random_orientation = prm.get_bool("random orientation");
+        insertion.orientation =
+          parse_orientation(file, path + "/orientation", prm.get("orientation"));
         insertion.velocity = parse_vector(file, path + "/velocity", prm.get("velocity"));
         const std::string motion              = prm.get("motion");
         insertion.motion                      = motion == "fixed"        ? Motion::fixed
@@ -435,7 +465,7 @@ namespace riprap::dem {
         const auto place = [&](const Eigen::Vector3d &centroid) {
           const Eigen::Quaterniond orientation = insertion.random_orientation
                                                    ? random_orientation(generator)
-                                                   : Eigen::Quaterniond::Identity();
+                                                   : insertion.orientation;
           Eigen::Vector3d velocity = insertion.velocity, omega = Eigen::Vector3d::Zero();
           if (prescribed)
             prescribed(system.time(), velocity, omega);

@@ -20,10 +20,6 @@ namespace {
                     const std::string &directory,
                     const std::string &extra)
   {
-    std::string boundaries;
-    for (unsigned int id = 0; id < 6; ++id)
-      boundaries += "  subsection boundary " + std::to_string(id) +
-                    "\n    set condition = wall\n  end\n";
     return R"(
 set dimension = 3
 subsection simulation
@@ -35,23 +31,8 @@ subsection simulation
 )" + extra +
            R"(
 end
-subsection mesh
-  set box = 0, 0, 0 : 0.05, 0.05, 0.1
-  set repetitions = 4, 4, 8
-)" + boundaries +
-           R"(end
-subsection refinement
-  set every = 2
-  set max level = 3
-  set indicators = particle surface
-  set particle band cells = 2
-end
-subsection fluid
-  set density = 1260
-  set viscosity = 1.5
-  set gravity = 0, 0, -9.81
-  set linear tolerance = 1e-12
-end
+)" + riprap_tests::glycerol_box() +
+           R"(
 subsection particles
   subsection material glass
     set density = 2682

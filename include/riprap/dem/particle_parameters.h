@@ -29,6 +29,7 @@ namespace riprap::dem {
     double                       spacing; // lattice; 0: 1.05 circumscribed diameters
     unsigned int                 seed;
     bool                         random_orientation;
+    Eigen::Quaterniond           orientation; // without random orientation
     Eigen::Vector3d              velocity;
     std::vector<Eigen::Vector3d> positions; // list
     Motion                       motion;

@@ -1,0 +1,75 @@
+"""What the settling validations share: Eq. 37-39 of Shen et al. 2022, the steady speed of
+a velocity history, and riprap runs kept in a folder so that a table can be made again
+without running them."""
+import csv
+import math
+import os
+import re
+import subprocess
+import sys
+
+root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+riprap = os.path.join(root, "build", "riprap")
+gravity = 9.81
+
+
+def drag_law(re):
+    """Eq. 39 (Brown & Lawler 2003)."""
+    return 24 / re * (1 + 0.15 * re ** 0.681) + 0.407 / (1 + 8710 / re)
+
+
+def drag_coefficient(rho_f, rho_p, d, u):
+    """Eq. 37: the C_d at which weight less buoyancy balances the drag at speed u."""
+    return 4 / 3 * (rho_p - rho_f) / rho_f * gravity * d / u ** 2
+
+
+def unbounded_velocity(rho_f, mu, rho_p, d):
+    """The terminal velocity Eq. 37 and Eq. 39 agree on, by fixed-point iteration."""
+    u = (rho_p - rho_f) * gravity * d * d / (18 * mu)
+    for _ in range(200):
+        u = math.sqrt(4 / 3 * (rho_p - rho_f) / rho_f * gravity * d /
+                      drag_law(rho_f * u * d / mu))
+    return u
+
+
+def steady_velocity(times, speeds):
+    """Mean settling speed over the last fifth of the run (before the last step), the
+    relative spread there (a speed still rising shows in the spread) and the window's
+    first time."""
+    times, speeds = times[:-1], speeds[:-1]
+    first = next(i for i, t in enumerate(times) if t >= 0.8 * times[-1])
+    mean = window_mean(times[first:], speeds[first:])
+    return mean, (max(speeds[first:]) - min(speeds[first:])) / mean, times[first]
+
+
+def window_mean(times, values):
+    """Time average of a piecewise linear history."""
+    return sum(0.5 * (values[i] + values[i - 1]) * (times[i] - times[i - 1])
+               for i in range(1, len(values))) / (times[-1] - times[0])
+
+
+def finished_run(work):
+    """The rows and the wall time of a finished run kept in @p work, or None."""
+    try:
+        with open(os.path.join(work, "riprap.log")) as log:
+            wall = re.search(r"Total wallclock time elapsed\s*\|\s*([0-9.e+-]+)s", log.read())
+        with open(os.path.join(work, "results", "time_series.csv")) as f:
+            return (list(csv.DictReader(f)), float(wall.group(1))) if wall else None
+    except OSError:
+        return None
+
+
+def run(scene, overrides, np, work):
+    """Run @p scene with @p overrides on @p np ranks in @p work; its rows and wall time."""
+    command = ["mpirun", "-np", str(np), riprap, scene]
+    for item in overrides + ["output/every = 0"]:
+        command += ["--set", item]
+    result = subprocess.run(command, cwd=work, capture_output=True, text=True,
+                            env=dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1",
+                                     OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1"))
+    with open(os.path.join(work, "riprap.log"), "w") as log:
+        log.write(result.stdout + result.stderr)
+    # Exit code 2: the run finished with a check outside its bounds (the table shows it).
+    if result.returncode not in (0, 2):
+        sys.exit("%s failed:\n%s%s" % (scene, result.stdout[-3000:], result.stderr))
+    return finished_run(work)
