@@ -7,6 +7,7 @@ import os
 import re
 import subprocess
 import sys
+import tempfile
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 riprap = os.path.join(root, "build", "riprap")
@@ -73,3 +74,25 @@ def run(scene, overrides, np, work):
     if result.returncode not in (0, 2):
         sys.exit("%s failed:\n%s%s" % (scene, result.stdout[-3000:], result.stderr))
     return finished_run(work)
+
+
+def add_run_arguments(parser):
+    """--np, --keep and --reuse, as every settling validation takes them."""
+    parser.add_argument("--np", type=int, default=2)
+    parser.add_argument("--keep", help="keep each run's results in this folder")
+    parser.add_argument("--reuse", action="store_true",
+                        help="take the runs that finished in --keep instead of running them "
+                             "again (wall time: riprap's own)")
+
+
+def kept_or_run(args, name, scene, overrides, run_missing=True):
+    """The rows and wall time of the run @p name: kept in args.keep (with --reuse), or
+    run now (unless not @p run_missing: then None)."""
+    work = os.path.join(args.keep, name) if args.keep else tempfile.mkdtemp()
+    os.makedirs(work, exist_ok=True)
+    reused = finished_run(work) if args.reuse else None
+    if not reused and not run_missing:
+        return None
+    print("%s %s ..." % ("reusing" if reused else "running", name), file=sys.stderr,
+          flush=True)
+    return reused or run(scene, overrides, args.np, work)
