@@ -14,6 +14,23 @@ riprap = os.path.join(root, "build", "riprap")
 gravity = 9.81
 
 
+def resolution_settings(scene, cells_per_diameter):
+    """Overrides that take @p scene, refined to 8 cells per diameter at its max level, to
+    4, 8 or 16 (a level less or more) or to 6 or 12 (three times the coarse cells and
+    two levels or one less); None for other numbers. With them the level is the list's
+    last item."""
+    with open(scene) as f:
+        text = f.read()
+    repetitions = [int(v) for v in re.search(r"set repetitions = (.*)", text).group(1).split(",")]
+    level = int(re.search(r"set max level = (\d+)", text).group(1))
+    thirds = cells_per_diameter % 3 == 0
+    doublings = math.log2(cells_per_diameter / (12 if thirds else 8))
+    if doublings != round(doublings) or level + doublings - thirds < 0:
+        return None
+    return (["mesh/repetitions = " + ", ".join(str(3 * r) for r in repetitions)]
+            if thirds else []) + ["refinement/max level = %d" % (level + doublings - thirds)]
+
+
 def drag_law(re):
     """Eq. 39 (Brown & Lawler 2003)."""
     return 24 / re * (1 + 0.15 * re ** 0.681) + 0.407 / (1 + 8710 / re)

@@ -132,6 +132,24 @@ end
 )";
   }
 
+  /// The `particles` subsection of the glycerol box's scenes: the material glass
+  /// (2682 kg/m^3), the template ball (a sphere of 10 mm) and @p more (further
+  /// templates and the insertions).
+  inline std::string glass_particles(const std::string &more)
+  {
+    return R"(
+subsection particles
+  subsection material glass
+    set density = 2682
+  end
+  subsection template ball
+    set shape = sphere
+    set diameter = 0.01
+    set material = glass
+  end
+)" + more + "end\n";
+  }
+
   /// Whether two CSV time series have the same rows, each number to @p tolerance
   /// relative (absolute below 1); the wall time and the iteration counts, which
   /// depend on the machine and the partition, are left out. Differences are logged.

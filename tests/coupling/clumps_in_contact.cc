@@ -31,17 +31,7 @@ subsection simulation
   set initial time step = 1e-3
 end
 )" + riprap_tests::glycerol_box() +
-           R"(
-subsection particles
-  subsection material glass
-    set density = 2682
-  end
-  subsection template ball
-    set shape = sphere
-    set diameter = 0.01
-    set material = glass
-  end
-  subsection template rock
+           riprap_tests::glass_particles(R"(  subsection template rock
     set shape = rock14
     set diameter = 0.01
     set material = glass
@@ -56,8 +46,7 @@ subsection particles
     set method = list
     set positions = 0.027, 0.025, 0.0162
   end
-end
-subsection output
+)") + R"(subsection output
   set directory = results_contact
 end
 )";

@@ -32,23 +32,12 @@ subsection simulation
            R"(
 end
 )" + riprap_tests::glycerol_box() +
-           R"(
-subsection particles
-  subsection material glass
-    set density = 2682
-  end
-  subsection template ball
-    set shape = sphere
-    set diameter = 0.01
-    set material = glass
-  end
-  subsection insertion one
+           riprap_tests::glass_particles(R"(  subsection insertion one
     set template = ball
     set method = list
     set positions = 0.025, 0.025, 0.07
   end
-end
-subsection output
+)") + R"(subsection output
   set directory = )" +
            directory + R"(
 end
