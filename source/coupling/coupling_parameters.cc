@@ -34,6 +34,17 @@ namespace riprap {
       "c_v / (1 - c_v) m (rho / dt + mu / h^2) with m the clump's mask (see 'mask "
       "offset').");
     prm.declare_entry(
+      "fictitious phase",
+      "local",
+      Selection("local|carried"),
+      "In two-phase scenes, the phase of the fictitious fluid inside the clumps: "
+      "'local', each step the phase around the clump (below the plane fitted to the "
+      "level set in the cells 1 to 3 cells outside it where the surface passes, else "
+      "their mean water fraction), in each cell in proportion to its solid fraction, so "
+      "that the surface passes through a clump crossing it; 'carried', what the rigid "
+      "motion carries in, so that a clump entering the water stays wrapped in its air "
+      "(a contact angle of 180 degrees).");
+    prm.declare_entry(
       "mask offset",
       "1",
       Double(0, 1),
@@ -84,6 +95,7 @@ namespace riprap {
     correct_volumes = prm.get_bool("volume correction");
     time_series_clumps = prm.get_integer("time series clumps");
     added_mass         = prm.get_double("added mass coefficient");
+    local_phase        = prm.get("fictitious phase") == "local";
     if (relaxation <= 0)
       file.fail("coupling/penalty relaxation", "must be above 0");
   }

@@ -151,6 +151,36 @@ namespace riprap {
   }
 
   template <int dim>
+  bool ResolvedCoupling<dim>::takes_local_phase() const
+  {
+    return parameters.local_phase;
+  }
+
+  template <int dim>
+  void ResolvedCoupling<dim>::visit_cells_around(const double       cells,
+                                                 const CellVisitor &visit)
+  {
+    solids.cell_averages(cell_fraction);
+    solids.visit_cells_around(
+      cells,
+      [&](const auto        &cell,
+          const unsigned int clump,
+          const double       distance,
+          const double       edge) {
+        visit(cell, clump, distance, edge, cell_fraction[cell->active_cell_index()]);
+      });
+  }
+
+  template <int dim>
+  std::vector<dealii::Point<dim>> ResolvedCoupling<dim>::centroids() const
+  {
+    std::vector<dealii::Point<dim>> points(solids.n_clumps());
+    for (unsigned int k = 0; k < points.size(); ++k)
+      points[k] = solids.centroid(k);
+    return points;
+  }
+
+  template <int dim>
   void ResolvedCoupling<dim>::add_output_fields(dealii::DataOut<dim> &data_out)
   {
     solids.cell_averages(cell_fraction);

@@ -410,6 +410,25 @@ namespace riprap {
       }
   }
 
+  template <int dim>
+  void SolidFraction<dim>::visit_cells_around(const double       cells,
+                                              const CellVisitor &visit) const
+  {
+    for (unsigned int k = 0; k < clump_position.size(); ++k)
+      for (const auto &[box, cell] : cells_around(
+             k, bounding_radius[k] + std::abs(offset[k]) + cells * largest_edge))
+        {
+          const dealii::Point<dim> centre = cell->center();
+          Eigen::Vector3d          x      = Eigen::Vector3d::Zero(), normal;
+          for (unsigned int d = 0; d < dim; ++d)
+            x[d] = centre[d];
+          const double edge = cell_edge(cell);
+          const double d    = distance(k, x, normal);
+          if (d <= cells * edge)
+            visit(cell, k, d, edge);
+        }
+  }
+
   template class SolidFraction<2>;
   template class SolidFraction<3>;
 } // namespace riprap

@@ -884,9 +884,12 @@ namespace riprap {
                   phi[b]      = base_values.shape_value(b, q);
                   grad_phi[b] = base_values.shape_grad(b, q);
                 }
-            const double rho    = values.density[q];
-            const double JxW    = base_values.JxW(q);
-            const double mu     = values.viscosity[q] + rho * artificial_viscosity;
+            const double rho = values.density[q];
+            const double JxW = base_values.JxW(q);
+            // The full stress's viscous part is implicit twice over, mu grad u and
+            // the lagged mu (grad u^n - grad u^n^T) (below).
+            const double mu =
+              (full_stress ? 2 : 1) * values.viscosity[q] + rho * artificial_viscosity;
             const double mu_JxW = mu * JxW;
             // A varying density takes the form of Guermond & Quartapelle (2000), first
             // order: the mass rho_m = (rho^n + rho^(n+1)) / 2 on u^(n+1) against rho^n
@@ -974,8 +977,13 @@ namespace riprap {
             const Tensor<1, dim> force = history_density * history[q] +
                                          values.body_force[q] +
                                          values.penalty[q] * values.penalty_velocity[q];
-            // Tested with grad v: the pressure predictor and, lagged, -(mu grad
-            // u^T, grad v) and (D - g)(u^n, v) per test component.
+            // Tested with grad v: the pressure predictor and, lagged, (mu (grad u -
+            // grad u^T), grad v) and (D - g)(u^n, v) per test component. With A =
+            // (mu grad u, grad v) and B its transpose part, the step holds 2A u^(n+1)
+            // - (A - B) u^n: lagging B alone left u^(n+1) = -(B/A) u^n for the modes
+            // where B = A at steps far above h^2/nu, which grew into a checkerboard
+            // of 1 m/s in glycerol around a settling sphere (dt 4e-3 s, h^2/nu 3e-4 s);
+            // 0 <= A - B <= 2A damps them instead (Douglas & Dupont 1970).
             Tensor<2, dim> stress;
             for (unsigned int c = 0; c < dim; ++c)
               stress[c][c] = predictor[q];
@@ -983,7 +991,7 @@ namespace riprap {
               {
                 const Tensor<2, dim> &gradient = now_gradient[q];
                 if (full_stress)
-                  stress -= values.viscosity[q] * transpose(gradient);
+                  stress += values.viscosity[q] * (gradient - transpose(gradient));
                 const double divergence = trace(gradient);
                 for (unsigned int c = 0; c < dim; ++c)
                   stress[c][c] += gamma_density * (dim * gradient[c][c] - divergence);

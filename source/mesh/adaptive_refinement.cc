@@ -43,16 +43,22 @@ namespace riprap {
                       "Refinement indicators: 'kelly velocity' (scaled to a maximum of "
                       "1, summed with the other such indicators, the top and bottom "
                       "fractions flagged) and the bands 'free surface' (cells near "
-                      "alpha_1 = 1/2) and 'particle surface' (cells near a clump's "
-                      "surface) at max level, the rest coarsened unless another "
-                      "indicator keeps them.");
+                      "alpha_1 = 1/2, at free surface max level) and 'particle "
+                      "surface' (cells near a clump's surface, at max level), the "
+                      "rest coarsened unless another indicator keeps them.");
     prm.declare_entry("free surface band cells",
                       "3",
                       Integer(1, 100),
-                      "Half-width of the free-surface band in cells of max level. "
+                      "Half-width of the free-surface band in cells of its level. "
                       "Without 'bands look ahead' it must exceed the distance the "
                       "surface travels between two adaptations ('every' steps at the "
                       "CFL number).");
+    prm.declare_entry("free surface max level",
+                      "-1",
+                      Integer(-1, 20),
+                      "Level of the cells of the free-surface band, between min level "
+                      "and max level; -1: max level. Below max level, set "
+                      "'phases/interface smoothing scale = local cell'.");
     prm.declare_entry("particle band cells",
                       "3",
                       Integer(1, 100),
@@ -83,10 +89,17 @@ namespace riprap {
     free_surface_band_cells = prm.get_integer("free surface band cells");
     particle_band_cells     = prm.get_integer("particle band cells");
     bands_look_ahead        = prm.get_bool("bands look ahead");
+    const int surface_level = prm.get_integer("free surface max level");
+    free_surface_level      = surface_level < 0 ? maximum_level : surface_level;
     if (minimum_level > maximum_level)
       file.fail("refinement/min level",
                 "min level " + std::to_string(minimum_level) + " is above max level " +
                   std::to_string(maximum_level));
+    if (free_surface_level > maximum_level || free_surface_level < minimum_level)
+      file.fail("refinement/free surface max level",
+                "free surface max level " + std::to_string(free_surface_level) +
+                  " is outside min level " + std::to_string(minimum_level) +
+                  " to max level " + std::to_string(maximum_level));
     if (refine_fraction + coarsen_fraction > 1)
       file.fail("refinement/coarsen fraction",
                 "refine fraction + coarsen fraction must not exceed 1");
@@ -106,14 +119,14 @@ namespace riprap {
   typename AdaptiveRefinement<dim>::BandWidth AdaptiveRefinement<dim>::free_surface_band()
     const
   {
-    return {free_surface_band_cells, bands_look_ahead};
+    return {free_surface_band_cells, free_surface_level, bands_look_ahead};
   }
 
   template <int dim>
   typename AdaptiveRefinement<dim>::BandWidth AdaptiveRefinement<dim>::particle_band()
     const
   {
-    return {particle_band_cells, true};
+    return {particle_band_cells, maximum_level, true};
   }
 
   template <int dim>
@@ -183,25 +196,29 @@ namespace riprap {
 
     if (!bands.empty())
       {
-        dealii::Vector<float> in_band(triangulation.n_active_cells());
+        // Each cell's level as the bands want it, plus one: 0 outside every band.
+        dealii::Vector<float> wanted(triangulation.n_active_cells());
         dealii::Vector<float> band(triangulation.n_active_cells());
         for (const auto &entry : bands)
           {
             band = 0;
             entry.band(entry.width.cells,
-                       maximum_level,
+                       entry.width.level,
                        entry.width.always_looks_ahead ? every * time_step : 0,
                        band);
             for (unsigned int i = 0; i < band.size(); ++i)
-              in_band[i] = std::max(in_band[i], band[i]);
+              if (band[i] > 0)
+                wanted[i] = std::max(wanted[i], entry.width.level + 1.0f);
           }
         for (const auto &cell : triangulation.active_cell_iterators())
           if (cell->is_locally_owned())
             {
-              if (in_band[cell->active_cell_index()] > 0)
+              const int level = static_cast<int>(wanted[cell->active_cell_index()]) - 1;
+              if (cell->level() <= level)
                 {
                   cell->clear_coarsen_flag();
-                  cell->set_refine_flag();
+                  if (cell->level() < level)
+                    cell->set_refine_flag();
                 }
               else if (indicators.empty())
                 cell->set_coarsen_flag();

@@ -296,7 +296,8 @@ namespace riprap {
                                  "drag_share",
                                  "surface_front",
                                  "water_front",
-                                 "coarse_surface_cells"})
+                                 "coarse_surface_cells",
+                                 "particle_water"})
         csv_columns.emplace_back(column);
     for (const auto id : force_boundaries)
       for (unsigned int d = 0; d < dim; ++d)
@@ -492,7 +493,10 @@ namespace riprap {
     if (phase)
       {
         phase->finish_restart();
-        phase->restore_balance(number("initial water volume"), number("water inflow"));
+        phase->restore_balance(number("initial water volume"),
+                               number("water inflow"),
+                               values.count("particle water") ? number("particle water")
+                                                              : 0.0);
       }
     flow->restore_history(history);
     flow->finish_restart();
@@ -539,6 +543,7 @@ namespace riprap {
     if (phase)
       {
         values["water inflow"]         = exact_text(phase->diagnostics().water_inflow);
+        values["particle water"]       = exact_text(phase->diagnostics().particle_water);
         values["initial water volume"] = exact_text(phase->diagnostics().initial_volume);
       }
     values["fluid history"] = numbers_text(flow->history());
@@ -549,6 +554,23 @@ namespace riprap {
       }
     values["output records"] = output_records_text(field_output->records());
     store.commit(time_control.step_number(), values);
+  }
+
+  template <int dim>
+  void Scene<dim>::give_clumps_local_phase()
+  {
+    // The shell of 3 cells that the phase field fits its plane in, and the cells inside.
+    std::vector<typename PhaseField<dim>::SolidCell> cells;
+    coupling->visit_cells_around(
+      3,
+      [&](const auto        &cell,
+          const unsigned int clump,
+          const double       distance,
+          const double       edge,
+          const double       solid_fraction) {
+        cells.push_back({cell, clump, distance, edge, solid_fraction});
+      });
+    phase->take_local_phase(cells, coupling->centroids());
   }
 
   template <int dim>
@@ -623,7 +645,8 @@ namespace riprap {
                     statistics.drag_share,
                     phase_diagnostics.surface_front,
                     phase_diagnostics.water_front,
-                    static_cast<double>(phase_diagnostics.coarse_surface_cells)});
+                    static_cast<double>(phase_diagnostics.coarse_surface_cells),
+                    phase_diagnostics.particle_water});
       }
     for (const auto id : force_boundaries)
       {
@@ -733,6 +756,8 @@ namespace riprap {
                    coupling ? coupling->max_step() : std::numeric_limits<double>::max()));
         if (coupling)
           coupling->move_particles(dt);
+        if (phase && coupling && coupling->takes_local_phase())
+          give_clumps_local_phase();
         if (phase)
           phase->advance(dt, time_control.current_time() + dt);
         statistics = flow->advance(time_control.current_time() + dt, dt);

@@ -3,14 +3,17 @@
 
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/dofs/dof_tools.h>
+#include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/trilinos_sparsity_pattern.h>
 #include <deal.II/numerics/data_out.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace riprap {
   using namespace dealii;
@@ -180,13 +183,14 @@ namespace riprap {
     double step = flux_rate > 0 ? phase_parameters.max_substeps *
                                     phase_parameters.max_courant / flux_rate
                                 : std::numeric_limits<double>::infinity();
-    // Explicit surface tension resolves capillary waves of the finest cells only below
-    // dt = sqrt((rho_1 + rho_2) h^3 / (4 pi sigma)) (Brackbill, Kothe & Zemach 1992).
+    // Explicit surface tension resolves capillary waves of cells of size h only below
+    // dt = sqrt((rho_1 + rho_2) h^3 / (4 pi sigma)) (Brackbill, Kothe & Zemach 1992),
+    // h the smallest of the cells the surface lies in.
     if (phase_parameters.surface_tension > 0)
       step = std::min(
         step,
         std::sqrt((phase_parameters.water_density + phase_parameters.air_density) *
-                  std::pow(finest_cell, 3) /
+                  std::pow(finest_surface_cell, 3) /
                   (4 * numbers::PI * phase_parameters.surface_tension)));
     return step;
   }
@@ -361,6 +365,121 @@ namespace riprap {
       alpha.local_element(i) = bounded[i];
     alpha.update_ghost_values();
     return Utilities::MPI::sum(inflow, communicator);
+  }
+
+  template <int dim>
+  void PhaseField<dim>::take_local_phase(const std::vector<SolidCell>  &cells,
+                                         const std::vector<Point<dim>> &centres)
+  {
+    TimerOutput::Scope scope(timer, "phase: inside the particles");
+    // Per body: the normal equations of the plane (M, r), the shell's cells near the
+    // surface, the shell's cells and the sum of their alpha.
+    constexpr unsigned int n        = dim + 1;
+    constexpr unsigned int size     = n * n + n + 3;
+    const unsigned int     n_bodies = centres.size();
+    std::vector<double>    sums(n_bodies * size, 0.0);
+    dealii::Vector<double> phi(nodal_fe.n_dofs_per_cell());
+    const auto             level_set_at_centre = [&](const SolidCell &solid) {
+      typename DoFHandler<dim>::active_cell_iterator(
+        &triangulation, solid.cell->level(), solid.cell->index(), &nodal_dofs)
+        ->get_dof_values(level_set, phi);
+      return phi.mean_value();
+    };
+    for (const auto &solid : cells)
+      if (solid.distance > solid.edge && solid.distance <= 3 * solid.edge)
+        {
+          double *body = &sums[solid.body * size];
+          body[n * n + n + 1] += 1;
+          body[n * n + n + 2] += alpha.local_element(faces.index(cell_of(solid.cell)));
+          const double value = level_set_at_centre(solid);
+          if (std::abs(value) >= 3 * solid.edge)
+            continue;
+          std::array<double, n> x{{1}};
+          for (unsigned int d = 0; d < dim; ++d)
+            x[d + 1] = solid.cell->center()[d] - centres[solid.body][d];
+          for (unsigned int i = 0; i < n; ++i)
+            {
+              for (unsigned int j = 0; j < n; ++j)
+                body[i * n + j] += x[i] * x[j];
+              body[n * n + i] += x[i] * value;
+            }
+          body[n * n + n] += 1;
+        }
+    Utilities::MPI::sum(sums, communicator, sums);
+
+    // Each body's plane (a, g), or else the shell's mean alpha.
+    std::vector<std::optional<std::array<double, n>>> plane(n_bodies);
+    std::vector<std::optional<double>>                shell_alpha(n_bodies);
+    for (unsigned int k = 0; k < n_bodies; ++k)
+      {
+        const double *body = &sums[k * size];
+        if (body[n * n + n + 1] > 0)
+          shell_alpha[k] = body[n * n + n + 2] / body[n * n + n + 1];
+        // A plane needs points spread in every direction; fewer than 4 per unknown
+        // (a surface grazing the shell) give none.
+        if (body[n * n + n] < 4 * n)
+          continue;
+        FullMatrix<double>     normal(n, n);
+        dealii::Vector<double> rhs(n), solution(n);
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            for (unsigned int j = 0; j < n; ++j)
+              normal(i, j) = body[i * n + j];
+            rhs(i) = body[n * n + i];
+          }
+        // Scaled by the diagonal, the normal matrix of points spread over a shell
+        // has a determinant of order 1; a flat or one-sided set has almost none.
+        FullMatrix<double> scaled(n, n);
+        for (unsigned int i = 0; i < n; ++i)
+          for (unsigned int j = 0; j < n; ++j)
+            scaled(i, j) = normal(i, j) / std::sqrt(normal(i, i) * normal(j, j));
+        if (scaled.determinant() < 1e-6)
+          continue;
+        normal.gauss_jordan();
+        normal.vmult(solution, rhs);
+        Tensor<1, dim> slope;
+        for (unsigned int d = 0; d < dim; ++d)
+          slope[d] = solution(d + 1);
+        // phi is a distance: a slope far from 1 is no plane of the surface.
+        if (slope.norm() < 0.5 || slope.norm() > 2)
+          continue;
+        plane[k].emplace();
+        for (unsigned int i = 0; i < n; ++i)
+          (*plane[k])[i] = solution(i);
+      }
+
+    double added = 0;
+    for (const auto &solid : cells)
+      {
+        const unsigned int k = solid.body;
+        if (solid.solid_fraction <= 0 || !(plane[k] || shell_alpha[k]))
+          continue;
+        double local = shell_alpha[k].value_or(0);
+        if (plane[k])
+          {
+            const auto    &coefficients = *plane[k];
+            Tensor<1, dim> slope;
+            double         height = coefficients[0];
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                slope[d] = coefficients[d + 1];
+                height += slope[d] * (solid.cell->center()[d] - centres[k][d]);
+              }
+            // The fraction of the cell below the plane, as a ramp over the cell's
+            // width along the plane's normal.
+            double width = 0;
+            for (unsigned int d = 0; d < dim; ++d)
+              width += std::abs(slope[d]) / slope.norm() * solid.edge;
+            local = std::clamp(0.5 + height / slope.norm() / width, 0.0, 1.0);
+          }
+        const unsigned int i      = faces.index(cell_of(solid.cell));
+        const double       before = alpha.local_element(i);
+        const double       s      = std::min(solid.solid_fraction, 1.0);
+        alpha.local_element(i)    = s * local + (1 - s) * before;
+        added += (alpha.local_element(i) - before) * faces.volume[i];
+      }
+    alpha.update_ghost_values();
+    current_diagnostics.particle_water += Utilities::MPI::sum(added, communicator);
   }
 
   template <int dim>
@@ -651,6 +770,23 @@ namespace riprap {
                      });
       nodal_layout.copy_with_ghosts(distance, level_set);
     }
+
+    if (phase_parameters.surface_tension > 0)
+      {
+        // The cells the surface force acts in: alpha_s varies across them.
+        double                 finest = std::numeric_limits<double>::infinity();
+        dealii::Vector<double> nodal(nodal_fe.n_dofs_per_cell());
+        for (const auto &cell : nodal_dofs.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              cell->get_dof_values(smoothed, nodal);
+              const auto [lowest, highest] =
+                std::minmax_element(nodal.begin(), nodal.end());
+              if (*highest - *lowest > 0.01)
+                finest = std::min(finest, cell->minimum_vertex_distance());
+            }
+        finest_surface_cell = Utilities::MPI::min(finest, communicator);
+      }
   }
 
   template <int dim>
@@ -714,7 +850,8 @@ namespace riprap {
     const auto &d                     = current_diagnostics;
     current_diagnostics.volume_balance =
       d.initial_volume > 0
-        ? (d.water_volume - d.initial_volume - d.water_inflow) / d.initial_volume
+        ? (d.water_volume - d.initial_volume - d.water_inflow - d.particle_water) /
+            d.initial_volume
         : 0;
   }
 
@@ -791,10 +928,13 @@ namespace riprap {
   }
 
   template <int dim>
-  void PhaseField<dim>::restore_balance(const double initial_volume, const double inflow)
+  void PhaseField<dim>::restore_balance(const double initial_volume,
+                                        const double inflow,
+                                        const double particle_water)
   {
     current_diagnostics.initial_volume = initial_volume;
     current_diagnostics.water_inflow   = inflow;
+    current_diagnostics.particle_water = particle_water;
     update_diagnostics();
   }
 

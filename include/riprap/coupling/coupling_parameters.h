@@ -24,6 +24,8 @@ namespace riprap {
     double       relaxation      = 0.99;
     double       added_mass      = 1; ///< C_V of the virtual mass
     bool         correct_volumes = true;
+    /// The fluid inside a clump takes the phase around it (two-phase scenes).
+    bool local_phase = true;
     /// The first this many clumps have their columns in the CSV.
     unsigned int time_series_clumps = 10;
   };

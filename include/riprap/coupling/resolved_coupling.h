@@ -11,6 +11,7 @@
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -83,6 +84,19 @@ namespace riprap {
 
     /// The cell-averaged solid fraction, for output (kept until the next call).
     void add_output_fields(dealii::DataOut<dim> &data_out);
+
+    /// Whether the fluid inside the clumps takes the phase around them.
+    bool takes_local_phase() const;
+    using CellVisitor = std::function<void(
+      const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+      unsigned int                                                     clump,
+      double                                                           distance,
+      double                                                           edge,
+      double                                                           solid_fraction)>;
+    /// SolidFraction::visit_cells_around with the cell's mean solid fraction.
+    void visit_cells_around(double cells, const CellVisitor &visit);
+    /// The clumps' centroids.
+    std::vector<dealii::Point<dim>> centroids() const;
 
     /// CSV columns: for each of the first @p n_clumps clumps its position, velocity,
     /// angular velocity and both forms of force and torque; then the cells near clumps

@@ -13,6 +13,7 @@
 #include <Eigen/Dense>
 #include <boost/signals2/connection.hpp>
 
+#include <functional>
 #include <vector>
 
 namespace riprap {
@@ -108,6 +109,15 @@ namespace riprap {
 
     /// The cell averages of the total solid fraction (capped at 1), per active cell.
     void cell_averages(dealii::Vector<float> &averages) const;
+
+    /// A cell of this rank at a clump: its centre inside the clump or within a number
+    /// of the cell's edges outside its surface.
+    using CellVisitor = std::function<void(
+      const CellIterator &cell, unsigned int clump, double distance, double edge)>;
+    /// Calls @p visit for each cell of this rank whose centre lies inside a clump or
+    /// within @p cells of its own edges outside the clump's surface, with the signed
+    /// distance of the centre to that surface (negative inside) and the cell's edge.
+    void visit_cells_around(double cells, const CellVisitor &visit) const;
 
   private:
     /// The signed distance to @p clump's surface and its gradient at @p x.

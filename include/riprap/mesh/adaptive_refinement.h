@@ -14,7 +14,8 @@ namespace riprap {
    * Adaptive refinement between levels: every `every` steps the indicators that the
    * scene has plugged in are evaluated, each scaled to a maximum of 1 and summed, and
    * the top and bottom fractions of cells are flagged, within `min level` and
-   * `max level`; bands (the free surface) then hold their cells at `max level`. The
+   * `max level`; bands (the free surface, the particles) then hold their cells at
+   * their level (`max level`, or `free surface max level` for the free surface). The
    * indicators are functions filling one value per active cell, so that this module knows
    * no field (Kelly on velocity, the free-surface and particle-surface bands).
    */
@@ -23,9 +24,9 @@ namespace riprap {
   {
   public:
     using Indicator = std::function<void(dealii::Vector<float> &)>;
-    /// A band: fills 1 for the active cells that must be at `max level`, 0 elsewhere,
-    /// given the band's half-width in cells of that level, the level, and the time
-    /// until the next adaptation, over which the band should also cover where its
+    /// A band: fills 1 for the active cells that must be at the band's level, 0
+    /// elsewhere, given the band's half-width in cells of that level, the level, and the
+    /// time until the next adaptation, over which the band should also cover where its
     /// surface moves (0: where it is now).
     using Band = std::function<void(
       unsigned int cells, unsigned int level, double lookahead, dealii::Vector<float> &)>;
@@ -36,11 +37,12 @@ namespace riprap {
     /// Indicators named in `indicators` that the scene can provide.
     void add_indicator(const std::string &name, const Indicator &indicator);
 
-    /// How wide a band is and whether it always looks ahead (else only with `bands
-    /// look ahead`).
+    /// How wide a band is, the level of its cells, and whether it always looks ahead
+    /// (else only with `bands look ahead`).
     struct BandWidth
     {
       unsigned int cells;
+      unsigned int level;
       bool         always_looks_ahead;
     };
     /// The widths of the bands riprap knows, as the file sets them.
@@ -48,7 +50,7 @@ namespace riprap {
     BandWidth particle_band() const;
 
     /// A band named in `indicators` that the scene can provide: the cells in it are
-    /// refined to `max level` and kept there; without a fraction-based indicator the
+    /// refined to the band's level and kept there; without a fraction-based indicator the
     /// cells outside every band are coarsened.
     void add_band(const std::string &name, const BandWidth &width, const Band &band);
 
@@ -83,6 +85,7 @@ namespace riprap {
     };
     std::vector<NamedBand> bands;
     unsigned int           free_surface_band_cells = 3;
+    unsigned int           free_surface_level      = 0;
     unsigned int           particle_band_cells     = 3;
     bool                   bands_look_ahead        = false;
   };

@@ -74,11 +74,13 @@ namespace riprap {
     void       setup();
     void       restart();
     void       write_checkpoint();
-    void       refine_mesh();
-    void       write_fields();
-    void       add_csv_row(
-            double                                                      wall_per_step,
-            const typename NavierStokesProjection<dim>::StepStatistics &statistics);
+    /// The fictitious fluid inside the clumps takes the phase around them.
+    void give_clumps_local_phase();
+    void refine_mesh();
+    void write_fields();
+    void add_csv_row(
+      double                                                      wall_per_step,
+      const typename NavierStokesProjection<dim>::StepStatistics &statistics);
     void print_progress(bool force);
 
     const ParameterFile                              &file;

@@ -22,6 +22,7 @@
 #include <deal.II/lac/trilinos_vector.h>
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -139,6 +140,30 @@ namespace riprap {
                            double                 lookahead,
                            dealii::Vector<float> &band) const;
 
+    /// A cell at a solid body (a clump), as the phase inside the bodies needs it.
+    struct SolidCell
+    {
+      typename dealii::Triangulation<dim>::active_cell_iterator cell;
+      unsigned int                                              body;
+      double distance;       ///< of the cell's centre to the body's surface, < 0 inside
+      double edge;           ///< the cell's edge
+      double solid_fraction; ///< the cell's mean
+    };
+
+    /**
+     * The fictitious fluid inside solid bodies takes the phase around them, before a
+     * step: for each body the plane phi = a + g.(x - c) fitted by least squares to
+     * the level set at the centres of its shell, the cells of @p cells 1 to 3 edges
+     * outside its surface, where |phi| is below 3 edges (the surface passes there);
+     * each cell with a solid fraction s then takes alpha = s alpha_b + (1 - s) alpha,
+     * alpha_b its fraction below the plane (a linear ramp over the cell's width along
+     * g), or the shell's mean alpha where the surface does not reach the shell. @p
+     * centres: the bodies' centroids (c). What this adds to the water counts in the
+     * balance as `particle_water`.
+     */
+    void take_local_phase(const std::vector<SolidCell>          &cells,
+                          const std::vector<dealii::Point<dim>> &centres);
+
     struct Diagnostics
     {
       double water_volume   = 0;
@@ -146,8 +171,11 @@ namespace riprap {
       double max_fraction   = 0;
       double water_inflow   = 0; ///< through the boundary since the start
       double initial_volume = 0; ///< of the initial water
-      /// (water_volume - initial_volume - water_inflow) / initial_volume: 0 up to
-      /// round-off, the conservation of the transport and of the mesh changes.
+      /// Given to the fictitious fluid inside solid bodies since the start.
+      double particle_water = 0;
+      /// (water_volume - initial_volume - water_inflow - particle_water) /
+      /// initial_volume: 0 up to round-off, the conservation of the transport and of
+      /// the mesh changes.
       double       volume_balance = 0;
       double       courant        = 0; ///< of the last transport step
       unsigned int substeps       = 1; ///< transport steps in the last flow step
@@ -158,7 +186,8 @@ namespace riprap {
       /// level-set zero of the smoothed field falls behind it at a thin tongue.
       double water_front = 0;
       /// Cells holding both phases (alpha_1 in (0.01, 0.99)) coarser than the mesh's
-      /// finest cells: 0 while a refinement band keeps up with the surface.
+      /// finest cells: 0 while a refinement band at max level keeps up with the
+      /// surface (with `free surface max level` below it, the surface's cells).
       unsigned int coarse_surface_cells  = 0;
       unsigned int correction_iterations = 0;
     };
@@ -175,8 +204,9 @@ namespace riprap {
     /// water_fraction (cells), level_set and, with surface tension, curvature (nodal).
     void add_output_fields(dealii::DataOut<dim, dim> &data_out) const;
 
-    /// The initial volume and the inflow since the start, from a checkpoint.
-    void restore_balance(double initial_volume, double inflow);
+    /// The initial volume, the inflow and the particles' water since the start, from
+    /// a checkpoint.
+    void restore_balance(double initial_volume, double inflow, double particle_water);
 
     const PhaseParameters &parameters() const;
 
@@ -208,11 +238,14 @@ namespace riprap {
     dealii::IndexSet                  nodal_owned, nodal_relevant;
     dealii::AffineConstraints<double> nodal_constraints;
 
-    CellFaces<dim>                         faces;
-    FaceFluxes<dim>                        face_fluxes;
-    std::vector<double>                    flux;
-    double                                 flux_rate   = 0;
-    double                                 finest_cell = 0; ///< smallest vertex distance
+    CellFaces<dim>      faces;
+    FaceFluxes<dim>     face_fluxes;
+    std::vector<double> flux;
+    double              flux_rate   = 0;
+    double              finest_cell = 0; ///< smallest vertex distance
+    /// Smallest vertex distance of the cells in which alpha_s varies by more than 1 %:
+    /// the capillary step's length (infinite without a surface).
+    double finest_surface_cell = std::numeric_limits<double>::infinity();
     std::unique_ptr<dealii::Function<dim>> inflow_fraction;
 
     CellVector   alpha, previous_alpha, substep_start;
