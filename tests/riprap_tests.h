@@ -70,14 +70,14 @@ end
 )";
   }
 
-  /// The 2D dam-break tank of the two-phase tests on @p repetitions ("nx, ny") coarse
-  /// cells: 0.2 x 0.125 m, walls and an open top, gravity, the water column a x 2a
-  /// (a = 5 cm) against the left wall.
-  inline std::string dam_break_tank(const std::string &repetitions)
+  /// The mesh subsection of a 2D box @p box ("x0, y0 : x1, y1") on @p repetitions
+  /// ("nx, ny") coarse cells, walls at the sides and the bottom, the top open.
+  inline std::string open_top_box(const std::string &box, const std::string &repetitions)
   {
     return R"(
 subsection mesh
-  set box = 0, 0 : 0.2, 0.125
+  set box = )" +
+           box + R"(
   set repetitions = )" +
            repetitions + R"(
   subsection boundary 0
@@ -93,6 +93,15 @@ subsection mesh
     set condition = open
   end
 end
+)";
+  }
+
+  /// The 2D dam-break tank of the two-phase tests on @p repetitions ("nx, ny") coarse
+  /// cells: 0.2 x 0.125 m, walls and an open top, gravity, the water column a x 2a
+  /// (a = 5 cm) against the left wall.
+  inline std::string dam_break_tank(const std::string &repetitions)
+  {
+    return open_top_box("0, 0 : 0.2, 0.125", repetitions) + R"(
 subsection fluid
   set gravity = 0, -9.81
   set linear tolerance = 1e-12

@@ -886,10 +886,17 @@ namespace riprap {
                 }
             const double rho = values.density[q];
             const double JxW = base_values.JxW(q);
-            // The full stress's viscous part is implicit twice over, mu grad u and
-            // the lagged mu (grad u^n - grad u^n^T) (below).
+            // With the full stress a share theta of mu grad u is implicit twice over
+            // and lagged once (below), theta = min(1, nu dt / h_n^2), h_n the node
+            // spacing: where the viscous term is stiff.
+            const double node_spacing = h / velocity_fe.degree;
+            const double theta        = full_stress
+                                          ? std::min(1.0,
+                                              values.viscosity[q] / rho /
+                                                (step_rate * node_spacing * node_spacing))
+                                          : 0;
             const double mu =
-              (full_stress ? 2 : 1) * values.viscosity[q] + rho * artificial_viscosity;
+              (1 + theta) * values.viscosity[q] + rho * artificial_viscosity;
             const double mu_JxW = mu * JxW;
             // A varying density takes the form of Guermond & Quartapelle (2000), first
             // order: the mass rho_m = (rho^n + rho^(n+1)) / 2 on u^(n+1) against rho^n
@@ -977,13 +984,15 @@ namespace riprap {
             const Tensor<1, dim> force = history_density * history[q] +
                                          values.body_force[q] +
                                          values.penalty[q] * values.penalty_velocity[q];
-            // Tested with grad v: the pressure predictor and, lagged, (mu (grad u -
-            // grad u^T), grad v) and (D - g)(u^n, v) per test component. With A =
-            // (mu grad u, grad v) and B its transpose part, the step holds 2A u^(n+1)
-            // - (A - B) u^n: lagging B alone left u^(n+1) = -(B/A) u^n for the modes
-            // where B = A at steps far above h^2/nu, which grew into a checkerboard
-            // of 1 m/s in glycerol around a settling sphere (dt 4e-3 s, h^2/nu 3e-4 s);
-            // 0 <= A - B <= 2A damps them instead (Douglas & Dupont 1970).
+            // Tested with grad v: the pressure predictor and, lagged, (mu (theta grad
+            // u - grad u^T), grad v) and (D - g)(u^n, v) per test component. With A =
+            // (mu grad u, grad v) and B its transpose part, the step holds (1 + theta)
+            // A u^(n+1) - (theta A - B) u^n: lagging B alone left u^(n+1) = -(B/A) u^n
+            // for the modes where B = A at steps far above h^2/nu, which grew into a
+            // checkerboard of 1 m/s in glycerol around a settling sphere (dt 4e-3 s,
+            // h^2/nu 3e-4 s); the factor (theta A - B)/((1 + theta) A) stays within
+            // (-1, 1] (Douglas & Dupont 1970). The lag costs theta A (u^(n+1) - u^n),
+            // first order: theta = 1 in water slowed a sphere at Re 100 by 4 %.
             Tensor<2, dim> stress;
             for (unsigned int c = 0; c < dim; ++c)
               stress[c][c] = predictor[q];
@@ -991,7 +1000,8 @@ namespace riprap {
               {
                 const Tensor<2, dim> &gradient = now_gradient[q];
                 if (full_stress)
-                  stress += values.viscosity[q] * (gradient - transpose(gradient));
+                  stress +=
+                    values.viscosity[q] * (theta * gradient - transpose(gradient));
                 const double divergence = trace(gradient);
                 for (unsigned int c = 0; c < dim; ++c)
                   stress[c][c] += gamma_density * (dim * gradient[c][c] - divergence);

@@ -374,8 +374,9 @@ namespace riprap {
     TimerOutput::Scope scope(timer, "phase: inside the particles");
     // Per body: the normal equations of the plane (M, r), the shell's cells near the
     // surface, the shell's cells and the sum of their alpha.
-    constexpr unsigned int n        = dim + 1;
-    constexpr unsigned int size     = n * n + n + 3;
+    constexpr unsigned int n = dim + 1, rhs_at = n * n, near_at = rhs_at + n,
+                           shell_at = near_at + 1, alpha_at = near_at + 2,
+                           size     = near_at + 3;
     const unsigned int     n_bodies = centres.size();
     std::vector<double>    sums(n_bodies * size, 0.0);
     dealii::Vector<double> phi(nodal_fe.n_dofs_per_cell());
@@ -389,8 +390,8 @@ namespace riprap {
       if (solid.distance > solid.edge && solid.distance <= 3 * solid.edge)
         {
           double *body = &sums[solid.body * size];
-          body[n * n + n + 1] += 1;
-          body[n * n + n + 2] += alpha.local_element(faces.index(cell_of(solid.cell)));
+          body[shell_at] += 1;
+          body[alpha_at] += alpha.local_element(faces.index(cell_of(solid.cell)));
           const double value = level_set_at_centre(solid);
           if (std::abs(value) >= 3 * solid.edge)
             continue;
@@ -401,38 +402,39 @@ namespace riprap {
             {
               for (unsigned int j = 0; j < n; ++j)
                 body[i * n + j] += x[i] * x[j];
-              body[n * n + i] += x[i] * value;
+              body[rhs_at + i] += x[i] * value;
             }
-          body[n * n + n] += 1;
+          body[near_at] += 1;
         }
     Utilities::MPI::sum(sums, communicator, sums);
 
-    // Each body's plane (a, g), or else the shell's mean alpha.
+    // Each body's plane (a, g), or else the shell's mean alpha: where the surface does
+    // not reach the shell, or wraps the body rather than crossing it. A surface that
+    // only grazes the shell (fewer than 4 cells per unknown) leaves the carried phase.
     std::vector<std::optional<std::array<double, n>>> plane(n_bodies);
     std::vector<std::optional<double>>                shell_alpha(n_bodies);
     for (unsigned int k = 0; k < n_bodies; ++k)
       {
         const double *body = &sums[k * size];
-        if (body[n * n + n + 1] > 0)
-          shell_alpha[k] = body[n * n + n + 2] / body[n * n + n + 1];
-        // A plane needs points spread in every direction; fewer than 4 per unknown
-        // (a surface grazing the shell) give none.
-        if (body[n * n + n] < 4 * n)
+        if (body[shell_at] == 0 || (body[near_at] > 0 && body[near_at] < 4 * n))
           continue;
-        FullMatrix<double>     normal(n, n);
+        shell_alpha[k] = body[alpha_at] / body[shell_at];
+        if (body[near_at] == 0)
+          continue;
+        FullMatrix<double>     normal(n, n), scaled(n, n);
         dealii::Vector<double> rhs(n), solution(n);
         for (unsigned int i = 0; i < n; ++i)
           {
             for (unsigned int j = 0; j < n; ++j)
-              normal(i, j) = body[i * n + j];
-            rhs(i) = body[n * n + i];
+              {
+                normal(i, j) = body[i * n + j];
+                scaled(i, j) =
+                  body[i * n + j] / std::sqrt(body[i * n + i] * body[j * n + j]);
+              }
+            rhs(i) = body[rhs_at + i];
           }
-        // Scaled by the diagonal, the normal matrix of points spread over a shell
+        // Scaled by its diagonal, the normal matrix of points spread about the body
         // has a determinant of order 1; a flat or one-sided set has almost none.
-        FullMatrix<double> scaled(n, n);
-        for (unsigned int i = 0; i < n; ++i)
-          for (unsigned int j = 0; j < n; ++j)
-            scaled(i, j) = normal(i, j) / std::sqrt(normal(i, i) * normal(j, j));
         if (scaled.determinant() < 1e-6)
           continue;
         normal.gauss_jordan();
@@ -480,6 +482,7 @@ namespace riprap {
       }
     alpha.update_ghost_values();
     current_diagnostics.particle_water += Utilities::MPI::sum(added, communicator);
+    update_diagnostics();
   }
 
   template <int dim>

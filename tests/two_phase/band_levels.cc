@@ -6,6 +6,7 @@
 // cells far from both at level 0; a further adaptation changes nothing.
 #include "../phase_field_alone.h"
 #include "../riprap_harness.h"
+#include "../riprap_tests.h"
 
 #include <riprap/mesh/adaptive_refinement.h>
 
@@ -16,23 +17,8 @@ using namespace dealii;
 int main(int argc, char **argv)
 {
   riprap_tests::Harness            test(argc, argv);
-  riprap_tests::PhaseFieldAlone<2> scene(R"(
-subsection mesh
-  set box = 0, 0 : 2, 2
-  set repetitions = 8, 8
-  subsection boundary 0
-    set condition = wall
-  end
-  subsection boundary 1
-    set condition = wall
-  end
-  subsection boundary 2
-    set condition = wall
-  end
-  subsection boundary 3
-    set condition = open
-  end
-end
+  riprap_tests::PhaseFieldAlone<2> scene(
+    riprap_tests::open_top_box("0, 0 : 2, 2", "8, 8") + R"(
 subsection refinement
   set every = 1
   set max level = 3
@@ -55,9 +41,9 @@ end
   refinement.parse_parameters(scene.file);
   refinement.add_band("free surface",
                       refinement.free_surface_band(),
-                      [&](const unsigned int   cells,
-                          const unsigned int   level,
-                          const double         lookahead,
+                      [&](const unsigned int     cells,
+                          const unsigned int     level,
+                          const double           lookahead,
                           dealii::Vector<float> &band) {
                         phase.free_surface_band(cells, level, lookahead, band);
                       });
@@ -98,7 +84,6 @@ end
           point_wrong += cell->level() != 3;
         if (height > 0.6 && distance > 0.8)
           far_wrong += cell->level() != 0;
-
       }
   const auto sum = [](const unsigned int n) {
     return Utilities::MPI::sum(n, MPI_COMM_WORLD);

@@ -157,9 +157,11 @@ namespace riprap {
      * outside its surface, where |phi| is below 3 edges (the surface passes there);
      * each cell with a solid fraction s then takes alpha = s alpha_b + (1 - s) alpha,
      * alpha_b its fraction below the plane (a linear ramp over the cell's width along
-     * g), or the shell's mean alpha where the surface does not reach the shell. @p
+     * g); the shell's mean alpha where the surface does not reach the shell or wraps
+     * the body (no plane fits), the carried alpha where it grazes the shell. @p
      * centres: the bodies' centroids (c). What this adds to the water counts in the
-     * balance as `particle_water`.
+     * balance as `particle_water`; the diagnostics are updated, the derived fields
+     * are not (the step that follows makes them).
      */
     void take_local_phase(const std::vector<SolidCell>          &cells,
                           const std::vector<dealii::Point<dim>> &centres);
