@@ -57,8 +57,9 @@ namespace riprap {
                       "-1",
                       Integer(-1, 20),
                       "Level of the cells of the free-surface band, between min level "
-                      "and max level; -1: max level. Below max level, set "
-                      "'phases/interface smoothing scale = local cell'.");
+                      "and max level; -1: max level. Below it the surface lies in "
+                      "cells coarser than the finest except where another band "
+                      "refines them.");
     prm.declare_entry("particle band cells",
                       "3",
                       Integer(1, 100),
