@@ -12,6 +12,22 @@ import tempfile
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 riprap = os.path.join(root, "build", "riprap")
 gravity = 9.81
+table1 = os.path.join(os.path.dirname(root), "shared", "reference", "sphere_settling_table1.csv")
+
+
+def read_table1():
+    """The cases of Shen et al. 2022, Table 1, by number: box, fluid, sphere, the paper's
+    U, Re, C_d and its C_d of Eq. 39."""
+    cases = {}
+    with open(table1) as f:
+        for line in f:
+            if line.startswith("#") or not line.strip():
+                continue
+            v = [float(x) for x in line.split(",")]
+            cases[int(v[0])] = dict(box=(v[1], v[2], v[3]), rho_f=v[4], mu=v[5], rho_p=v[6],
+                                    d=v[7], paper_u=v[8], paper_re=v[9], paper_cd=v[10],
+                                    paper_cd_exp=v[11])
+    return cases
 
 
 def resolution_settings(scene, cells_per_diameter):
