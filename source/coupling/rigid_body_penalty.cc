@@ -100,6 +100,12 @@ namespace riprap {
     return fluid->reference_density();
   }
 
+  template <int dim>
+  double RigidBodyPenalty<dim>::density_contrast() const
+  {
+    return fluid->density_contrast();
+  }
+
   template class RigidBodyPenalty<2>;
   template class RigidBodyPenalty<3>;
 } // namespace riprap

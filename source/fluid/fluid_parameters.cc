@@ -68,6 +68,16 @@ namespace riprap {
       "divergence-free where a large pressure gradient is hard to represent; 'auto': "
       "0.02 where the density varies, 0 at uniform density.");
     prm.declare_entry(
+      "grad-div cells",
+      "auto",
+      Selection("auto|all|interface"),
+      "Where the grad-div term acts: in every cell, or only in the cells across which "
+      "(or over whose step) the density changes by more than 1e-3 of the jump between "
+      "the phases, the band of the free surface whose pressure kink the term is for; "
+      "'auto': the interface where the density varies, every cell at uniform density. "
+      "Away from the surface it adds drag round penalised clumps, whose momentum "
+      "velocity is not solenoidal (doc/method.md).");
+    prm.declare_entry(
       "entropy viscosity",
       "0",
       Double(0),
@@ -160,12 +170,16 @@ namespace riprap {
                                 : MomentumPreconditioner::matrix_free;
     momentum_rebuild        = prm.get_integer("momentum preconditioner rebuild");
     grad_div                = automatic_or_number(file, "fluid/grad-div penalty");
-    entropy_viscosity       = prm.get_double("entropy viscosity");
-    entropy_residual        = prm.get_double("entropy residual factor");
-    const std::string walls = prm.get("no-slip walls");
-    no_slip_walls           = walls == "auto"     ? NoSlipWalls::automatic
-                              : walls == "strong" ? NoSlipWalls::strong
-                                                  : NoSlipWalls::weak;
-    wall_penalty            = prm.get_double("wall penalty");
+    const std::string grad_div_where = prm.get("grad-div cells");
+    grad_div_cells                   = grad_div_where == "auto"  ? GradDivCells::automatic
+                                       : grad_div_where == "all" ? GradDivCells::all
+                                                                 : GradDivCells::interface;
+    entropy_viscosity                = prm.get_double("entropy viscosity");
+    entropy_residual                 = prm.get_double("entropy residual factor");
+    const std::string walls          = prm.get("no-slip walls");
+    no_slip_walls                    = walls == "auto"     ? NoSlipWalls::automatic
+                                       : walls == "strong" ? NoSlipWalls::strong
+                                                           : NoSlipWalls::weak;
+    wall_penalty                     = prm.get_double("wall penalty");
   }
 } // namespace riprap

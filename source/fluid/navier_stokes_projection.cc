@@ -2,6 +2,8 @@
 #include <riprap/fluid/momentum_operator.h>
 #include <riprap/fluid/navier_stokes_projection.h>
 
+#include <algorithm>
+
 #include <deal.II/base/qprojector.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/dofs/dof_tools.h>
@@ -32,6 +34,19 @@ namespace riprap {
   namespace {
     /// The share s of the drag where R > 0 that makes the growth G of the kinetic
     /// energy (from the points with R > 0) no more than the decay D: (1 - s) G <= D.
+    /// Whether the density at the points of @p values, at the step's start and end,
+    /// spans more than @p tolerance.
+    template <int dim>
+    bool changes_by_more_than(const typename FluidCoefficients<dim>::Values &values,
+                              const double                                   tolerance)
+    {
+      const auto [low, high] =
+        std::minmax_element(values.density.begin(), values.density.end());
+      const auto [low_before, high_before] = std::minmax_element(
+        values.previous_density.begin(), values.previous_density.end());
+      return std::max(*high, *high_before) - std::min(*low, *low_before) > tolerance;
+    }
+
     double energy_neutral_share(const double growth, const double decay)
     {
       return growth > 0 ? std::max(0.0, 1 - decay / growth) : 0;
@@ -188,8 +203,12 @@ namespace riprap {
     coefficients = std::move(new_coefficients);
     // Where the density varies the momentum step needs the grad-div term
     // (doc/method.md).
-    const bool varying      = !coefficients->uniform_density();
-    grad_div_coefficient    = parameters.grad_div.value_or(varying ? 0.02 : 0.0);
+    const bool varying   = !coefficients->uniform_density();
+    grad_div_coefficient = parameters.grad_div.value_or(varying ? 0.02 : 0.0);
+    using GradDivCells   = FluidParameters::GradDivCells;
+    grad_div_at_interface =
+      parameters.grad_div_cells == GradDivCells::interface ||
+      (parameters.grad_div_cells == GradDivCells::automatic && varying);
     entropy_viscosity_limit = parameters.entropy_viscosity;
     using Walls             = FluidParameters::NoSlipWalls;
     weak_walls              = parameters.no_slip_walls == Walls::weak ||
@@ -835,6 +854,17 @@ namespace riprap {
             for (auto &matrix : directional_penalty)
               matrix = 0;
           }
+        // The surface's band: the cells across which, or over whose step, the
+        // density changes by more than interface_density_change of the phases' jump.
+        // The grad-div term is for the pressure's kink there; away from it, round a
+        // penalised clump whose momentum velocity is not solenoidal in the layer of
+        // the mask, it held a sphere in water at Re 100 back by 1.5 % (doc/method.md).
+        const bool in_band =
+          variable_density &&
+          changes_by_more_than<dim>(
+            values, interface_density_change * coefficients->density_contrast());
+        const double cell_grad_div =
+          grad_div_at_interface && !in_band ? 0.0 : grad_div_coefficient;
         // The mass balance R = (rho^(n+1) - rho^n) / dt + div(rho_m u*) at the points.
         // The energy-consistent form (below) is the advective form plus a drag
         // R/2 u^(n+1); the advective form, here with the BDF2 difference,
@@ -850,7 +880,13 @@ namespace riprap {
         // with h; the share of the whole domain does not (doc/method.md). rho^n on
         // the BDF2 difference is one order short where the density changes in the
         // step, within the interface's band; everywhere else the step is BDF2.
-        double drag_share = 0;
+        // Outside the band the whole drag R/2 u acts, of either sign: the form is then
+        // the skew-symmetric convection of a uniform fluid, neutral at each point.
+        // Limited there too, a cell where the momentum velocity converges (R < 0
+        // outweighing R > 0) lost energy to the missing drag: round a penalised
+        // sphere in water at Re 100, 2 % of its speed (doc/method.md).
+        const bool whole_drag = balances_mass && !in_band;
+        double     drag_share = 0;
         if (balances_mass)
           {
             double growth = 0, decay = 0;
@@ -867,7 +903,9 @@ namespace riprap {
                   mass_residual[q] * advecting[q].norm_square() * base_values.JxW(q);
                 (rate > 0 ? growth : decay) += std::abs(rate);
               }
-            if (drag_limit == DragLimit::cell)
+            if (whole_drag)
+              drag_share = 1;
+            else if (drag_limit == DragLimit::cell)
               drag_share = energy_neutral_share(growth, decay);
             else if (drag_limit == DragLimit::domain)
               {
@@ -916,14 +954,16 @@ namespace riprap {
             // than double its kinetic energy in the step, dt R > rho_m (air next to
             // the surface), keeps the drag beyond that.
             const double point_share =
-              drag_limit == DragLimit::domain && mass_residual[q] > 0
+              !whole_drag && drag_limit == DragLimit::domain && mass_residual[q] > 0
                 ? std::max(drag_share, 1 - mass * step_rate / mass_residual[q])
                 : drag_share;
+            const double drag = whole_drag
+                                  ? mass_residual[q]
+                                  : point_share * std::max(mass_residual[q], 0.0);
             const double time_and_drag =
               balances_mass
                 ? values.previous_density[q] * mass_coefficient +
-                    0.5 * (point_share * std::max(mass_residual[q], 0.0) -
-                           transport_divergence[q])
+                    0.5 * (drag - transport_divergence[q])
                 : mass * mass_coefficient +
                     (variable_density ? 0 : 0.5 * rho * advecting_divergence[q]);
             const double reaction_density = time_and_drag + values.penalty[q];
@@ -932,9 +972,8 @@ namespace riprap {
             // a0/dt, as D(u^(n+1), v) - (D - g)(u^n, v) with the part that does not
             // couple the components, D(u, v) = gamma dim sum_c (d_c u_c, d_c v_c):
             // D - g >= 0 (Cauchy-Schwarz) keeps the lag stable.
-            const double gamma_density =
-              grad_div_coefficient * mass * mass_coefficient * h * h;
-            const double gamma = gamma_density * JxW;
+            const double gamma_density = cell_grad_div * mass * mass_coefficient * h * h;
+            const double gamma         = gamma_density * JxW;
             if (without_matrix)
               {
                 point_reaction[q]   = reaction_density;

@@ -1,5 +1,7 @@
 #include <riprap/two_phase/mixture.h>
 
+#include <cmath>
+
 namespace riprap {
   template <int dim>
   Mixture<dim>::Mixture(const PhaseField<dim>                 &phase,
@@ -66,6 +68,12 @@ namespace riprap {
   double Mixture<dim>::reference_density() const
   {
     return parameters.air_density;
+  }
+
+  template <int dim>
+  double Mixture<dim>::density_contrast() const
+  {
+    return std::abs(parameters.water_density - parameters.air_density);
   }
 
   template <int dim>

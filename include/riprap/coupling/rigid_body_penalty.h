@@ -52,6 +52,7 @@ namespace riprap {
     bool      penalises() const override;
     DragLimit drag_limit() const override;
     double    reference_density() const override;
+    double    density_contrast() const override;
 
   private:
     std::shared_ptr<const FluidCoefficients<dim>> fluid;

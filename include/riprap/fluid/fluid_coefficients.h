@@ -90,6 +90,13 @@ namespace riprap {
       return DragLimit::cell;
     }
 
+    /// The largest difference of two densities of the fluid (the phases' jump); 0 at
+    /// uniform density.
+    virtual double density_contrast() const
+    {
+      return 0;
+    }
+
     /// A lower bound of the density: the constant coefficient of the pressure
     /// Poisson equation (Guermond & Salgado 2009).
     virtual double reference_density() const = 0;

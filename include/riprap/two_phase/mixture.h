@@ -42,6 +42,7 @@ namespace riprap {
                   typename FluidCoefficients<dim>::Values &values) const override;
 
     double    reference_density() const override;
+    double    density_contrast() const override;
     bool      uniform_viscosity() const override;
     bool      uniform_density() const override;
     bool      continuous_density() const override;
