@@ -33,8 +33,9 @@ def read_table1():
 def resolution_settings(scene, cells_per_diameter):
     """Overrides that take @p scene, refined to 8 cells per diameter at its max level, to
     4, 8 or 16 (a level less or more) or to 6 or 12 (three times the coarse cells and
-    two levels or one less); None for other numbers. With them the level is the list's
-    last item."""
+    two levels or one less); None for other numbers. A free-surface band held at its
+    own level moves by as many levels, so that the surface's cells keep their ratio to
+    the sphere's. With them the max level is the list's last item."""
     with open(scene) as f:
         text = f.read()
     repetitions = [int(v) for v in re.search(r"set repetitions = (.*)", text).group(1).split(",")]
@@ -43,8 +44,12 @@ def resolution_settings(scene, cells_per_diameter):
     doublings = math.log2(cells_per_diameter / (12 if thirds else 8))
     if doublings != round(doublings) or level + doublings - thirds < 0:
         return None
+    shift = int(doublings) - thirds
+    surface = re.search(r"set free surface max level = (\d+)", text)
     return (["mesh/repetitions = " + ", ".join(str(3 * r) for r in repetitions)]
-            if thirds else []) + ["refinement/max level = %d" % (level + doublings - thirds)]
+            if thirds else []) + (
+        ["refinement/free surface max level = %d" % (int(surface.group(1)) + shift)]
+        if surface else []) + ["refinement/max level = %d" % (level + shift)]
 
 
 def drag_law(re):

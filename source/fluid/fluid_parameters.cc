@@ -69,14 +69,13 @@ namespace riprap {
       "0.02 where the density varies, 0 at uniform density.");
     prm.declare_entry(
       "grad-div cells",
-      "auto",
-      Selection("auto|all|interface"),
-      "Where the grad-div term acts: in every cell, or only in the cells across which "
-      "(or over whose step) the density changes by more than 1e-3 of the jump between "
-      "the phases, the band of the free surface whose pressure kink the term is for; "
-      "'auto': the interface where the density varies, every cell at uniform density. "
-      "Away from the surface it adds drag round penalised clumps, whose momentum "
-      "velocity is not solenoidal (doc/method.md).");
+      "band and light phase",
+      Selection("band and light phase|all"),
+      "Where the density varies, the cells in which the grad-div term acts: those of "
+      "the free surface's band (the density changing across the cell or the step) and "
+      "those of the lighter phase, where the velocity's error from the pressure's is "
+      "largest; left out of the denser phase, where it adds drag round penalised "
+      "clumps (doc/method.md); or every cell. At uniform density: every cell.");
     prm.declare_entry(
       "entropy viscosity",
       "0",
@@ -170,16 +169,13 @@ namespace riprap {
                                 : MomentumPreconditioner::matrix_free;
     momentum_rebuild        = prm.get_integer("momentum preconditioner rebuild");
     grad_div                = automatic_or_number(file, "fluid/grad-div penalty");
-    const std::string grad_div_where = prm.get("grad-div cells");
-    grad_div_cells                   = grad_div_where == "auto"  ? GradDivCells::automatic
-                                       : grad_div_where == "all" ? GradDivCells::all
-                                                                 : GradDivCells::interface;
-    entropy_viscosity                = prm.get_double("entropy viscosity");
-    entropy_residual                 = prm.get_double("entropy residual factor");
-    const std::string walls          = prm.get("no-slip walls");
-    no_slip_walls                    = walls == "auto"     ? NoSlipWalls::automatic
-                                       : walls == "strong" ? NoSlipWalls::strong
-                                                           : NoSlipWalls::weak;
-    wall_penalty                     = prm.get_double("wall penalty");
+    grad_div_in_heavy_phase = prm.get("grad-div cells") == "all";
+    entropy_viscosity       = prm.get_double("entropy viscosity");
+    entropy_residual        = prm.get_double("entropy residual factor");
+    const std::string walls = prm.get("no-slip walls");
+    no_slip_walls           = walls == "auto"     ? NoSlipWalls::automatic
+                              : walls == "strong" ? NoSlipWalls::strong
+                                                  : NoSlipWalls::weak;
+    wall_penalty            = prm.get_double("wall penalty");
   }
 } // namespace riprap

@@ -203,12 +203,8 @@ namespace riprap {
     coefficients = std::move(new_coefficients);
     // Where the density varies the momentum step needs the grad-div term
     // (doc/method.md).
-    const bool varying   = !coefficients->uniform_density();
-    grad_div_coefficient = parameters.grad_div.value_or(varying ? 0.02 : 0.0);
-    using GradDivCells   = FluidParameters::GradDivCells;
-    grad_div_at_interface =
-      parameters.grad_div_cells == GradDivCells::interface ||
-      (parameters.grad_div_cells == GradDivCells::automatic && varying);
+    const bool varying      = !coefficients->uniform_density();
+    grad_div_coefficient    = parameters.grad_div.value_or(varying ? 0.02 : 0.0);
     entropy_viscosity_limit = parameters.entropy_viscosity;
     using Walls             = FluidParameters::NoSlipWalls;
     weak_walls              = parameters.no_slip_walls == Walls::weak ||
@@ -856,15 +852,23 @@ namespace riprap {
           }
         // The surface's band: the cells across which, or over whose step, the
         // density changes by more than interface_density_change of the phases' jump.
-        // The grad-div term is for the pressure's kink there; away from it, round a
-        // penalised clump whose momentum velocity is not solenoidal in the layer of
-        // the mask, it held a sphere in water at Re 100 back by 1.5 % (doc/method.md).
         const bool in_band =
           variable_density &&
           changes_by_more_than<dim>(
             values, interface_density_change * coefficients->density_contrast());
+        // Where the density varies the grad-div term acts in the band, where the
+        // pressure has its kink, and in the lighter phase, where the Taylor-Hood
+        // velocity's error from the pressure's is largest (it scales with 1/rho)
+        // and without it the air by the surface reached twice the speeds. In the
+        // denser phase it resisted the momentum velocity's divergence round
+        // penalised clumps and held a sphere in water at Re 100 back by 1.5 %
+        // (doc/method.md).
+        const bool heavy =
+          variable_density && !in_band &&
+          *std::max_element(values.density.begin(), values.density.end()) >
+            coefficients->reference_density() + 0.5 * coefficients->density_contrast();
         const double cell_grad_div =
-          grad_div_at_interface && !in_band ? 0.0 : grad_div_coefficient;
+          parameters.grad_div_in_heavy_phase || !heavy ? grad_div_coefficient : 0.0;
         // The mass balance R = (rho^(n+1) - rho^n) / dt + div(rho_m u*) at the points.
         // The energy-consistent form (below) is the advective form plus a drag
         // R/2 u^(n+1); the advective form, here with the BDF2 difference,

@@ -10,10 +10,12 @@ sed -e 's/set initial time step = .*/set initial time step = 2.5e-3\n  set min t
     -e 's/set every = 0.01/set every = 0/' "$scene" > scene.prm
 message="$("$riprap" scene.prm 2>&1 >/dev/null)"
 code=$?
+# deal.II folds the message's lines wherever its numbers end: match it unfolded.
+message="$(printf '%s' "$message" | tr -s ' \n' '  ')"
 if [ $code -ne 4 ]; then
   echo "FAILED: exit code $code, expected 4"; exit 1
 fi
 if [[ "$message" != *"below 'min time step' (0.002 s): the flow has diverged"* ]]; then
   echo "FAILED: message '$message'"; exit 1
 fi
-echo "ok: $(printf '%s\n' "$message" | grep "min time step")"
+echo "ok: $(printf '%s\n' "$message" | grep -o "at t = .*diverged")"

@@ -36,15 +36,11 @@ namespace riprap {
     /// Stabilisation of the momentum step; grad_div empty: chosen by the scene (see
     /// .cc).
     std::optional<double> grad_div;
-    enum class GradDivCells
-    {
-      automatic, ///< the interface where the density varies, else all
-      all,
-      interface ///< where the density changes across the cell or the step
-    };
-    GradDivCells grad_div_cells    = GradDivCells::automatic;
-    double       entropy_viscosity = 0;
-    double       entropy_residual  = 1;
+    /// Whether the grad-div term acts in the denser phase outside the surface's band
+    /// too (else there only where the density is uniform).
+    bool   grad_div_in_heavy_phase = false;
+    double entropy_viscosity       = 0;
+    double entropy_residual        = 1;
     enum class NoSlipWalls
     {
       automatic, ///< chosen by the scene (see .cc)

@@ -238,9 +238,8 @@ namespace riprap {
                                                          owned_velocity_cells;
     mutable std::map<dealii::types::boundary_id, Vector> boundary_markers;
     double grad_div_coefficient = 0; ///< c of c rho h^2 (a0/dt) (div u, div v)
-    /// Whether the grad-div term acts only where the density changes by more than
-    /// interface_density_change of its contrast, across the cell or over the step.
-    bool                    grad_div_at_interface    = false;
+    /// Where the density changes by more than this share of its contrast, across a
+    /// cell or over the step, the cell is in the surface's band.
     static constexpr double interface_density_change = 1e-3;
     double entropy_viscosity_limit = 0; ///< c_max of the entropy viscosity
     /// Walls hold the tangential velocity by Nitsche's method, the normal one at the
