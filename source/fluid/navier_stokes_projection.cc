@@ -32,8 +32,6 @@ namespace riprap {
   using namespace dealii;
 
   namespace {
-    /// The share s of the drag where R > 0 that makes the growth G of the kinetic
-    /// energy (from the points with R > 0) no more than the decay D: (1 - s) G <= D.
     /// Whether the density at the points of @p values, at the step's start and end,
     /// spans more than @p tolerance.
     template <int dim>
@@ -47,6 +45,8 @@ namespace riprap {
       return std::max(*high, *high_before) - std::min(*low, *low_before) > tolerance;
     }
 
+    /// The share s of the drag where R > 0 that makes the growth G of the kinetic
+    /// energy (from the points with R > 0) no more than the decay D: (1 - s) G <= D.
     double energy_neutral_share(const double growth, const double decay)
     {
       return growth > 0 ? std::max(0.0, 1 - decay / growth) : 0;

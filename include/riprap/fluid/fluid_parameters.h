@@ -37,7 +37,7 @@ namespace riprap {
     /// .cc).
     std::optional<double> grad_div;
     /// Whether the grad-div term acts in the denser phase outside the surface's band
-    /// too (else there only where the density is uniform).
+    /// too; else, where the density varies, only in the band and the lighter phase.
     bool   grad_div_in_heavy_phase = false;
     double entropy_viscosity       = 0;
     double entropy_residual        = 1;
