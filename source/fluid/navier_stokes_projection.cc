@@ -3,6 +3,7 @@
 #include <riprap/fluid/navier_stokes_projection.h>
 
 #include <algorithm>
+#include <utility>
 
 #include <deal.II/base/qprojector.h>
 #include <deal.II/base/quadrature_lib.h>
@@ -32,17 +33,17 @@ namespace riprap {
   using namespace dealii;
 
   namespace {
-    /// Whether the density at the points of @p values, at the step's start and end,
-    /// spans more than @p tolerance.
+    /// The lowest and the highest density at the points of @p values, at the step's
+    /// start and end.
     template <int dim>
-    bool changes_by_more_than(const typename FluidCoefficients<dim>::Values &values,
-                              const double                                   tolerance)
+    std::pair<double, double> density_range(
+      const typename FluidCoefficients<dim>::Values &values)
     {
       const auto [low, high] =
         std::minmax_element(values.density.begin(), values.density.end());
       const auto [low_before, high_before] = std::minmax_element(
         values.previous_density.begin(), values.previous_density.end());
-      return std::max(*high, *high_before) - std::min(*low, *low_before) > tolerance;
+      return {std::min(*low, *low_before), std::max(*high, *high_before)};
     }
 
     /// The share s of the drag where R > 0 that makes the growth G of the kinetic
@@ -719,7 +720,14 @@ namespace riprap {
     const double forward = variable_density ? 0.5 : 1, backward = 1 - forward;
     // With a continuous density the mass balance at the points decides the drag of the
     // energy-consistent form (below).
-    const bool      balances_mass = momentum_balances_mass();
+    const bool balances_mass = momentum_balances_mass();
+    // The surface's band: the cells across which, or over whose step, the density
+    // changes by more than interface_density_change of the phases' jump. Outside it,
+    // the denser phase: above the mean of the two densities.
+    const double band_tolerance =
+      interface_density_change * coefficients->density_contrast();
+    const double heavy_density =
+      coefficients->reference_density() + 0.5 * coefficients->density_contrast();
     const DragLimit drag_limit =
       balances_mass ? coefficients->drag_limit() : DragLimit::none;
     double                              domain_growth = 0, domain_decay = 0;
@@ -850,12 +858,9 @@ namespace riprap {
             for (auto &matrix : directional_penalty)
               matrix = 0;
           }
-        // The surface's band: the cells across which, or over whose step, the
-        // density changes by more than interface_density_change of the phases' jump.
-        const bool in_band =
-          variable_density &&
-          changes_by_more_than<dim>(
-            values, interface_density_change * coefficients->density_contrast());
+        const auto [lowest_density, highest_density] =
+          variable_density ? density_range<dim>(values) : std::pair(0.0, 0.0);
+        const bool in_band = highest_density - lowest_density > band_tolerance;
         // Where the density varies the grad-div term acts in the band, where the
         // pressure has its kink, and in the lighter phase, where the Taylor-Hood
         // velocity's error from the pressure's is largest (it scales with 1/rho)
@@ -864,9 +869,7 @@ namespace riprap {
         // penalised clumps and held a sphere in water at Re 100 back by 1.5 %
         // (doc/method.md).
         const bool heavy =
-          variable_density && !in_band &&
-          *std::max_element(values.density.begin(), values.density.end()) >
-            coefficients->reference_density() + 0.5 * coefficients->density_contrast();
+          variable_density && !in_band && highest_density > heavy_density;
         const double cell_grad_div =
           parameters.grad_div_in_heavy_phase || !heavy ? grad_div_coefficient : 0.0;
         // The mass balance R = (rho^(n+1) - rho^n) / dt + div(rho_m u*) at the points.
@@ -903,13 +906,13 @@ namespace riprap {
                 mass_residual[q] =
                   (values.density[q] - values.previous_density[q]) * step_rate +
                   transport_divergence[q];
+                if (whole_drag)
+                  continue;
                 const double rate =
                   mass_residual[q] * advecting[q].norm_square() * base_values.JxW(q);
                 (rate > 0 ? growth : decay) += std::abs(rate);
               }
-            if (whole_drag)
-              drag_share = 1;
-            else if (drag_limit == DragLimit::cell)
+            if (drag_limit == DragLimit::cell)
               drag_share = energy_neutral_share(growth, decay);
             else if (drag_limit == DragLimit::domain)
               {
@@ -958,7 +961,7 @@ namespace riprap {
             // than double its kinetic energy in the step, dt R > rho_m (air next to
             // the surface), keeps the drag beyond that.
             const double point_share =
-              !whole_drag && drag_limit == DragLimit::domain && mass_residual[q] > 0
+              drag_limit == DragLimit::domain && mass_residual[q] > 0
                 ? std::max(drag_share, 1 - mass * step_rate / mass_residual[q])
                 : drag_share;
             const double drag = whole_drag
@@ -1035,7 +1038,8 @@ namespace riprap {
             // checkerboard of 1 m/s in glycerol around a settling sphere (dt 4e-3 s,
             // h^2/nu 3e-4 s); the factor (theta A - B)/((1 + theta) A) stays within
             // (-1, 1] (Douglas & Dupont 1970). The lag costs theta A (u^(n+1) - u^n),
-            // first order: theta = 1 in water slowed a sphere at Re 100 by 4 %.
+            // first order: theta = 1 slowed a sphere at Re 100 in a box of water by 1.1
+            // %.
             Tensor<2, dim> stress;
             for (unsigned int c = 0; c < dim; ++c)
               stress[c][c] = predictor[q];

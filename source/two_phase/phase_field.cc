@@ -482,7 +482,6 @@ namespace riprap {
       }
     alpha.update_ghost_values();
     current_diagnostics.particle_water += Utilities::MPI::sum(added, communicator);
-    update_diagnostics();
   }
 
   template <int dim>

@@ -6,7 +6,7 @@
 // surface. Afterwards the cells wholly inside A below y = 0.5 - h are water and those
 // above y = 0.5 + h air (the plane fitted to the level set around A is the surface),
 // the cells wholly inside B water (no surface near it: the shell's mean), and the
-// water given to the bodies is what the balance counts.
+// water given to the bodies is what the balance counts after a phase step at rest.
 #include "../phase_field_alone.h"
 #include "../riprap_harness.h"
 #include "../riprap_tests.h"
@@ -48,6 +48,9 @@ end
             cells.push_back({cell, body, d, h, std::clamp(0.5 - d / h, 0.0, 1.0)});
         }
   phase.take_local_phase(cells, centres);
+  // As in a scene, the phase step follows; at rest it moves no water.
+  scene.prepare_fluxes(Functions::ZeroFunction<2>(2));
+  phase.advance(1e-3, 1e-3);
 
   unsigned int wrong_below = 0, wrong_above = 0, wrong_deep = 0;
   for (const auto &solid : cells)

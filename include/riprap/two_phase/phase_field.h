@@ -160,8 +160,8 @@ namespace riprap {
      * g); the shell's mean alpha where the surface does not reach the shell or wraps
      * the body (no plane fits), the carried alpha where it grazes the shell. @p
      * centres: the bodies' centroids (c). What this adds to the water counts in the
-     * balance as `particle_water`; the diagnostics are updated, the derived fields
-     * are not (the step that follows makes them).
+     * balance as `particle_water`; the diagnostics and the derived fields are those
+     * of the step that follows (advance()).
      */
     void take_local_phase(const std::vector<SolidCell>          &cells,
                           const std::vector<dealii::Point<dim>> &centres);
