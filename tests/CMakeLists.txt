@@ -89,6 +89,21 @@ foreach(scene ${scene_files})
     TIMEOUT ${TEST_TIME_LIMIT})
 endforeach()
 
+# The particle band with the Kelly indicator beside it: the initial adaptations refine
+# the band alone (the velocity does not exist yet; asking Kelly there crashed), then
+# Kelly refines beyond the band's cells.
+set(test_dir ${CMAKE_CURRENT_BINARY_DIR}/scenes/particle_band_and_kelly)
+file(MAKE_DIRECTORY ${test_dir})
+add_test(NAME scenes/particle_band_and_kelly
+  COMMAND mpirun -np 2 $<TARGET_FILE:riprap>
+          ${CMAKE_CURRENT_SOURCE_DIR}/scenes/small_sphere_coarse_cells.prm
+          --set "refinement/indicators = particle surface, kelly velocity"
+          --set "simulation/end time = 6e-4"
+          --set "quantities of interest/checks = min cells 2500 3500; max cells 3500 6000"
+  WORKING_DIRECTORY ${test_dir})
+set_tests_properties(scenes/particle_band_and_kelly PROPERTIES LABELS quick
+  ENVIRONMENT "${RIPRAP_TEST_ENV}" TIMEOUT ${TEST_TIME_LIMIT})
+
 # The paper's rock pile, formed dry (a ready scene with its own checks; label long).
 set(rock_pile_dir ${CMAKE_CURRENT_BINARY_DIR}/scenes/rock_pile_long)
 file(MAKE_DIRECTORY ${rock_pile_dir})

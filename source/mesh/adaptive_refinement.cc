@@ -172,28 +172,32 @@ namespace riprap {
   template <int dim>
   void AdaptiveRefinement<dim>::mark_cells(
     dealii::parallel::distributed::Triangulation<dim> &triangulation,
-    const double                                       time_step) const
+    const double                                       time_step,
+    const Indicators                                   asked) const
   {
-    dealii::Vector<float> total(triangulation.n_active_cells());
-    dealii::Vector<float> single(triangulation.n_active_cells());
-    for (const auto &entry : indicators)
+    const bool with_indicators = asked == Indicators::all && !indicators.empty();
+    if (with_indicators)
       {
-        single = 0;
-        entry.second(single);
-        const double largest = dealii::Utilities::MPI::max(
-          static_cast<double>(single.linfty_norm()), triangulation.get_communicator());
-        if (largest > 0)
-          total.add(1.0 / largest, single);
+        dealii::Vector<float> total(triangulation.n_active_cells());
+        dealii::Vector<float> single(triangulation.n_active_cells());
+        for (const auto &entry : indicators)
+          {
+            single = 0;
+            entry.second(single);
+            const double largest =
+              dealii::Utilities::MPI::max(static_cast<double>(single.linfty_norm()),
+                                          triangulation.get_communicator());
+            if (largest > 0)
+              total.add(1.0 / largest, single);
+          }
+        dealii::parallel::distributed::GridRefinement::refine_and_coarsen_fixed_number(
+          triangulation,
+          total,
+          refine_fraction,
+          coarsen_fraction,
+          max_cells > 0 ? dealii::types::global_cell_index(max_cells)
+                        : std::numeric_limits<dealii::types::global_cell_index>::max());
       }
-
-    if (!indicators.empty())
-      dealii::parallel::distributed::GridRefinement::refine_and_coarsen_fixed_number(
-        triangulation,
-        total,
-        refine_fraction,
-        coarsen_fraction,
-        max_cells > 0 ? dealii::types::global_cell_index(max_cells)
-                      : std::numeric_limits<dealii::types::global_cell_index>::max());
 
     if (!bands.empty())
       {
@@ -221,7 +225,7 @@ namespace riprap {
                   if (cell->level() < level)
                     cell->set_refine_flag();
                 }
-              else if (indicators.empty())
+              else if (!with_indicators)
                 cell->set_coarsen_flag();
             }
       }

@@ -441,7 +441,8 @@ namespace riprap {
           {
             if (i > 0)
               {
-                refinement.mark_cells(triangulation);
+                refinement.mark_cells(
+                  triangulation, 0, AdaptiveRefinement<dim>::Indicators::bands_only);
                 triangulation.execute_coarsening_and_refinement();
               }
             if (coupling)

@@ -63,10 +63,19 @@ namespace riprap {
     /// initial state (0 without bands).
     unsigned int initial_adaptations() const;
 
+    /// Which indicators mark_cells() asks: all of them, or only the bands, for the
+    /// initial mesh on which the fields of the other indicators do not exist yet.
+    enum class Indicators
+    {
+      all,
+      bands_only
+    };
+
     /// Set refine and coarsen flags on @p triangulation (execution is the caller's);
     /// @p time_step, the last one, sets how far ahead the bands look.
     void mark_cells(dealii::parallel::distributed::Triangulation<dim> &triangulation,
-                    double time_step = 0) const;
+                    double                                             time_step = 0,
+                    Indicators asked = Indicators::all) const;
 
   private:
     unsigned int                                   every            = 0;
