@@ -52,10 +52,9 @@ namespace riprap {
       "centred, in smoothing half-widths inside the clump's surface: 1 holds it inside "
       "the surface (0 outside it, 1 deeper than one smoothing width), 0 centres it on "
       "the surface as the solid fraction is. The flow sees the surface about where m = "
-      "1/2: at 8 cells per diameter and Re < 1, 1 settles a sphere 12 % faster than the "
-      "standard drag curve, 0 5 % slower after 1 s (still rising) in a box of 40 "
-      "diameters, but below 1 a "
-      "sphere lighter than the fluid was unstable (doc/validation.md).");
+      "1/2: at 8 cells per diameter a sphere turning in a viscous fluid feels 0.71 of "
+      "Stokes's torque with 1, 0.87 with 0.5 and 1.06 with 0; below 0.5 the rotation "
+      "of a sphere lighter than the fluid is unstable (doc/method.md).");
     prm.declare_entry(
       "added mass coefficient",
       "1",

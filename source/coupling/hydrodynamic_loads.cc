@@ -80,9 +80,14 @@ namespace riprap {
                 stress.force[k] += t;
                 stress.torque[k] += r.cross(t);
 
+                // The penalisation held the fluid against the pressure that the
+                // momentum solve saw, p#; the clump feels the end of the step's p, so
+                // add int alpha_s grad(p# - p) = -int (p# - p) grad alpha_s (by parts).
                 const Eigen::Vector3d e =
                   ((mask > 0 ? share.mask / mask : 0.0) * exchange_density -
-                   share.fraction * body_force) *
+                   share.fraction * body_force -
+                   to_eigen((fields.momentum_step_pressure[q] - fields.pressure[q]) *
+                            share.gradient)) *
                   JxW;
                 exchange.force[k] += e;
                 exchange.torque[k] += r.cross(e);

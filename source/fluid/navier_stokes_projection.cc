@@ -257,6 +257,7 @@ namespace riprap {
   void NavierStokesProjection<dim>::setup_dofs()
   {
     TimerOutput::Scope scope(timer, "fluid: setup");
+    predictor_current = false;
 
     velocity_dofs.distribute_dofs(velocity_fe);
     pressure_dofs.distribute_dofs(*pressure_fe);
@@ -640,6 +641,7 @@ namespace riprap {
     previous_dt         = dt;
     current_time        = new_time;
     ++steps_taken;
+    predictor_current = true;
     update_ghosts();
     return statistics;
   }
@@ -1757,6 +1759,7 @@ namespace riprap {
     fields.velocity.resize(quadrature.size());
     fields.velocity_gradient.resize(quadrature.size());
     fields.pressure.resize(quadrature.size());
+    fields.momentum_step_pressure.resize(quadrature.size());
     for (const auto &cell : cells)
       {
         fe_values.reinit(typename DoFHandler<dim>::active_cell_iterator(
@@ -1767,6 +1770,11 @@ namespace riprap {
         fe_values[velocities].get_function_gradients(velocity_values,
                                                      fields.velocity_gradient);
         pressure_values.get_function_values(pressure_old_ghosted, fields.pressure);
+        if (predictor_current)
+          pressure_values.get_function_values(pressure_predictor_values,
+                                              fields.momentum_step_pressure);
+        else
+          fields.momentum_step_pressure = fields.pressure;
         visit(cell, fe_values, fields);
       }
   }

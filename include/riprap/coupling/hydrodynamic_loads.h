@@ -22,6 +22,12 @@ namespace riprap {
    * d/dt int alpha_s rho u (from the fluid's own velocity, as Kempe & Froehlich 2012,
    * rather than the clump's), less the body force the fluid inside carries,
    * int alpha_s f, and the same -rho_ref V g. What the fluid loses the clump gains.
+   * The penalisation balances the pressure the momentum solve saw, p^n extrapolated
+   * by the BDF history of the increments; the force takes the end of the step's
+   * pressure in its place, int alpha_s grad(p# - p^(n+1)), so that the pressure's
+   * share of the added mass acts in the step that accelerates the clump instead of
+   * through the extrapolated increments a step later, which swung a light clump's
+   * speed with a period of 4 steps (doc/method.md, "Force and torque").
    * (The fluid's own BDF2 derivative, int alpha_s rho (du/dt + grad u u), in place of
    * the first-order difference made a sphere of half the fluid's density unstable.)
    */

@@ -131,6 +131,10 @@ namespace riprap {
       std::vector<dealii::Tensor<1, dim>> velocity;
       std::vector<dealii::Tensor<2, dim>> velocity_gradient;
       std::vector<double>                 pressure; ///< p_rgh
+      /// The p_rgh that the last step's momentum solve saw, p^n with the pressure
+      /// gradients of the BDF history (advance()); p where no step was taken on this
+      /// mesh.
+      std::vector<double> momentum_step_pressure;
     };
     using FieldVisitor = std::function<void(
       const typename dealii::Triangulation<dim>::active_cell_iterator &,
@@ -260,6 +264,8 @@ namespace riprap {
     /// momentum assembly: a deal.II vector finds its entries by an offset where Epetra's
     /// ghosted map needs a hash lookup.
     VectorLayout::RelevantVector pressure_predictor_values;
+    /// Whether pressure_predictor_values is the last step's, on this mesh.
+    bool predictor_current = false;
     // Time levels (owned) and their ghosted copies for assembly, output and the
     // transfers.
     Vector velocity_new, velocity_old, velocity_older, velocity_rate;
