@@ -141,7 +141,8 @@ namespace riprap {
       const dealii::FEValues<dim> &,
       const PointFields &)>;
     /// Call @p visit for each of @p cells (locally owned) with its FEValues on
-    /// @p quadrature (points and JxW) and u^n, grad u^n and p^n there.
+    /// @p quadrature (points and JxW) and u^n, grad u^n, p^n and the last momentum
+    /// solve's pressure there.
     void visit_fields(
       const std::vector<typename dealii::Triangulation<dim>::active_cell_iterator> &cells,
       const dealii::Quadrature<dim> &quadrature,
