@@ -10,7 +10,8 @@ import sys
 import tempfile
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-riprap = os.path.join(root, "build", "riprap")
+# RIPRAP names another build's executable (a copy that a rebuild does not touch).
+riprap = os.environ.get("RIPRAP", os.path.join(root, "build", "riprap"))
 gravity = 9.81
 table1 = os.path.join(os.path.dirname(root), "shared", "reference", "sphere_settling_table1.csv")
 
@@ -69,6 +70,35 @@ def unbounded_velocity(rho_f, mu, rho_p, d):
         u = math.sqrt(4 / 3 * (rho_p - rho_f) / rho_f * gravity * d /
                       drag_law(rho_f * u * d / mu))
     return u
+
+
+def wall_factor(re, d, width):
+    """The terminal speed in a tube over the unbounded one, after Di Felice (1996, Int. J.
+    Multiphase Flow 22, 527): ((1 - l)/(1 - 0.33 l))^a, l = d/D, a = (3.3 + 0.085 Re)/(1 +
+    0.1 Re), which tends to Haberman & Sayre's Stokes-flow factor at low Re. A square box
+    of side @p width counts as the tube of the same cross-section, D = 2 width/sqrt(pi)."""
+    ratio = d * math.sqrt(math.pi) / (2 * width)
+    exponent = (3.3 + 0.085 * re) / (1 + 0.1 * re)
+    return ((1 - ratio) / (1 - 0.33 * ratio)) ** exponent
+
+
+def bounded_velocity(rho_f, mu, rho_p, d, width):
+    """The unbounded terminal velocity times the wall factor at the bounded Re."""
+    free = unbounded_velocity(rho_f, mu, rho_p, d)
+    u = free
+    for _ in range(50):
+        u = free * wall_factor(rho_f * u * d / mu, d, width)
+    return u
+
+
+def box_width(scene, overrides):
+    """The smaller side of the cross-section of a scene's box, @p overrides applied."""
+    box = next((o.split("=", 1)[1] for o in overrides if o.startswith("mesh/box")), None)
+    if box is None:
+        with open(scene) as f:
+            box = re.search(r"set box = (.*)", f.read()).group(1)
+    low, high = [[float(v) for v in corner.split(",")] for corner in box.split(":")]
+    return min(high[0] - low[0], high[1] - low[1])
 
 
 def steady_velocity(times, speeds):

@@ -46,15 +46,15 @@ namespace riprap {
       "(a contact angle of 180 degrees).");
     prm.declare_entry(
       "mask offset",
-      "1",
+      "0.25",
       Double(0, 1),
       "Where the penalisation's mask m, the smoothed Heaviside of the solid fraction, is "
       "centred, in smoothing half-widths inside the clump's surface: 1 holds it inside "
       "the surface (0 outside it, 1 deeper than one smoothing width), 0 centres it on "
       "the surface as the solid fraction is. The flow sees the surface about where m = "
       "1/2: at 8 cells per diameter a sphere turning in a viscous fluid feels 0.71 of "
-      "Stokes's torque with 1, 0.87 with 0.5 and 1.06 with 0; below 0.5 the rotation "
-      "of a sphere lighter than the fluid is unstable (doc/method.md).");
+      "Stokes's torque with 1, 0.87 with 0.5, 0.96 with 0.25 and 1.06 with 0 "
+      "(doc/validation.md).");
     prm.declare_entry(
       "added mass coefficient",
       "1",
@@ -64,6 +64,17 @@ namespace riprap {
       "adds C_V rho_f V times its acceleration of the last fluid step to the fluid's "
       "force (likewise for rotation with C_V rho_f / rho_p times its largest principal "
       "moment); rho_f the densest fluid. 0: none.");
+    prm.declare_entry(
+      "viscous virtual moment",
+      "1",
+      Double(0),
+      "k: each fluid step of length dt adds k pi mu d^3 dt to each clump's virtual "
+      "moment, with the matching torque (d the clump's volume-equivalent diameter, mu "
+      "the largest viscosity). The fluid's torque reaches the clump a step late; to a "
+      "rotation that changes sign every step it responds with several times Stokes's "
+      "pi mu d^3 (3.5 times measured at 8 cells per diameter, mask offset 0.25), which "
+      "grows unless the coefficient stays below 2 I + 4 I_v over dt. This moment "
+      "makes that bound 4 k pi mu d^3 higher at every step (doc/method.md). 0: none.");
     prm.declare_entry("volume correction",
                       "true",
                       Bool(),
@@ -94,6 +105,7 @@ namespace riprap {
     correct_volumes = prm.get_bool("volume correction");
     time_series_clumps = prm.get_integer("time series clumps");
     added_mass         = prm.get_double("added mass coefficient");
+    viscous_moment     = prm.get_double("viscous virtual moment");
     local_phase        = prm.get("fictitious phase") == "local";
     if (relaxation <= 0)
       file.fail("coupling/penalty relaxation", "must be above 0");

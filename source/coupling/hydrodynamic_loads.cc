@@ -75,7 +75,8 @@ namespace riprap {
                 const unsigned int    k = share.clump;
                 const Eigen::Vector3d r = to_eigen(points[q] - solids.centroid(k));
                 const Eigen::Vector3d t =
-                  to_eigen(fields.pressure[q] * share.gradient - tau * share.gradient) *
+                  to_eigen(fields.pressure[q] * share.traction_gradient -
+                           tau * share.traction_gradient) *
                   JxW;
                 stress.force[k] += t;
                 stress.torque[k] += r.cross(t);

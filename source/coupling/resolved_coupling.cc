@@ -44,6 +44,9 @@ namespace riprap {
         virtual_mass.push_back(parameters.added_mass * densest_fluid * type.volume);
         virtual_moment.push_back(parameters.added_mass * densest_fluid / solid_density *
                                  type.principal_moments.maxCoeff());
+        // pi mu d^3 with the volume-equivalent diameter is 6 mu V.
+        viscous_moment_rate.push_back(parameters.viscous_moment * 6 * viscosity *
+                                      type.volume);
         particles.set_added_inertia(k, virtual_mass[k], virtual_moment[k]);
       }
   }
@@ -110,6 +113,8 @@ namespace riprap {
     previous_omega.resize(clumps.size());
     for (unsigned int k = 0; k < clumps.size(); ++k)
       {
+        const double moment = virtual_moment[k] + viscous_moment_rate[k] * dt;
+        particles.set_added_inertia(k, virtual_mass[k], moment);
         clumps[k].external_force  = acting.force[k];
         clumps[k].external_torque = acting.torque[k];
         if (accelerated)
@@ -117,8 +122,7 @@ namespace riprap {
             clumps[k].external_force +=
               virtual_mass[k] * (clumps[k].velocity - previous_velocity[k]) / previous_dt;
             clumps[k].external_torque +=
-              virtual_moment[k] * (clumps[k].angular_velocity - previous_omega[k]) /
-              previous_dt;
+              moment * (clumps[k].angular_velocity - previous_omega[k]) / previous_dt;
           }
         previous_velocity[k] = clumps[k].velocity;
         previous_omega[k]    = clumps[k].angular_velocity;

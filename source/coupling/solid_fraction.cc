@@ -163,16 +163,21 @@ namespace riprap {
     for (unsigned int k = 0; k < n; ++k)
       {
         const double reach = bounding_radius[k] + std::max(offset[k], 0.0);
-        const auto found = cells_around(k, reach + 0.5 * smoothing_cells * largest_edge);
+        // The traction's layer reaches (1 - mask_offset) eps further out.
+        const double layers = 2 - mask_offset;
+        const auto   found =
+          cells_around(k, reach + layers * 0.5 * smoothing_cells * largest_edge);
         // A cell is near a clump when its box comes within the clump's bounding radius
         // plus the cell's own smoothing; the tree was asked with the largest smoothing.
         for (const auto &[box, cell] : found)
           {
             const double eps = cell_epsilon(cell);
-            if (distance_to_box(clump_position[k], box) > reach + eps)
+            const double gap = distance_to_box(clump_position[k], box);
+            if (gap > reach + layers * eps)
               continue;
-            smoothing_at_clump[k] = std::max(smoothing_at_clump[k], eps);
-            int &slot             = slot_of_cell[cell->active_cell_index()];
+            if (gap <= reach + eps)
+              smoothing_at_clump[k] = std::max(smoothing_at_clump[k], eps);
+            int &slot = slot_of_cell[cell->active_cell_index()];
             if (slot < 0)
               {
                 slot = near_cells.size();
@@ -335,19 +340,21 @@ namespace riprap {
       list.clear();
     if (!near_clump(cell))
       return;
-    const double    eps = cell_epsilon(cell);
+    const double    eps            = cell_epsilon(cell);
+    const double    traction_shift = (1 - mask_offset) * eps;
     Eigen::Vector3d normal;
     for (const unsigned int k :
          clumps_of_near_cell[slot_of_cell[cell->active_cell_index()]])
       for (unsigned int q = 0; q < points.size(); ++q)
         {
-          const double s        = -distance(k, to_eigen(points[q]), normal);
-          const double fraction = smoothed_heaviside(s, eps);
-          if (fraction > 0)
-            shares[q].push_back({k,
-                                 fraction,
-                                 -smoothed_delta(s, eps) * to_tensor<dim>(normal),
-                                 smoothed_heaviside(s - mask_offset * eps, eps)});
+          const double s = -distance(k, to_eigen(points[q]), normal);
+          if (s + traction_shift > -eps)
+            shares[q].push_back(
+              {k,
+               smoothed_heaviside(s, eps),
+               -smoothed_delta(s, eps) * to_tensor<dim>(normal),
+               smoothed_heaviside(s - mask_offset * eps, eps),
+               -smoothed_delta(s + traction_shift, eps) * to_tensor<dim>(normal)});
         }
   }
 

@@ -47,9 +47,11 @@ namespace riprap {
                       Double(0),
                       "Relative residual at which the linear solvers stop.");
     prm.declare_entry("max linear iterations",
-                      "1000",
+                      "3000",
                       Integer(1),
-                      "Iterations after which a linear solve is a failure.");
+                      "Iterations after which a linear solve is a failure (a sphere of "
+                      "4251 kg/m^3 just under glycerol's surface, air behind it, took "
+                      "715 GMRES iterations of the momentum step).");
     prm.declare_entry(
       "momentum preconditioner",
       "auto",

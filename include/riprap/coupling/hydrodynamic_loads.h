@@ -13,9 +13,13 @@ namespace riprap {
    * The fluid's force and torque (about the centroid) on each clump, in two forms
    * from the same quadrature data, summed over the ranks.
    *
-   * Stress divergence (Shen et al. 2022, Eq. 19-20): F = int alpha_s (-grad p +
-   * div tau), by parts int (p I - tau) grad alpha_s, the smoothed surface traction,
-   * plus the buoyancy -rho_ref V g of the hydrostatic part that p_rgh leaves out.
+   * Stress divergence (Shen et al. 2022, Eq. 19-20): F = int H (-grad p + div tau),
+   * by parts int (p I - tau) grad H, the smoothed surface traction, plus the buoyancy
+   * -rho_ref V g of the hydrostatic part that p_rgh leaves out. H is alpha_s moved
+   * out onto the mask's outer edge (SolidFraction::Share::traction_gradient): within
+   * that edge the penalisation holds the fluid rigid, and a rigid motion has no
+   * viscous stress (with H = alpha_s and the mask a quarter of the way in, a sphere's
+   * settling force fell to 0.80 of its weight; doc/method.md).
    *
    * Momentum exchange: what the penalisation takes from the fluid, int kappa (u - u_s),
    * plus the change over the step of the momentum of the fluid inside the clump,

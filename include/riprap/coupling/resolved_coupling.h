@@ -55,7 +55,11 @@ namespace riprap {
     void locate();
 
     /// Steps 1-2 for a fluid step of length @p dt: the fluid's loads held, with the
-    /// virtual mass's force from the clumps' acceleration over the last step.
+    /// virtual mass's force and the virtual moment's torque from the clumps'
+    /// acceleration over the last step; the moment grows by k pi mu d^3 dt
+    /// (`viscous virtual moment`), which keeps the explicit viscous torque stable at
+    /// the step's own frequency, where it is stiffer than the rotational bound of
+    /// max_step() assumes.
     void move_particles(double dt);
 
     /// Step 6, after the fluid step that ended at @p time; also at the start (the
@@ -125,9 +129,10 @@ namespace riprap {
     const double                                             viscosity;
     dealii::TimerOutput                                     &timer;
     dealii::Vector<float>                                    cell_fraction;
-    /// The virtual mass and moment of each clump, and its velocity and angular
-    /// velocity at the start of the last fluid step, of length previous_dt.
-    std::vector<double>          virtual_mass, virtual_moment;
+    /// The virtual mass and moment of each clump, k pi mu d^3 (the moment a fluid step
+    /// adds per unit of its length), and its velocity and angular velocity at the
+    /// start of the last fluid step, of length previous_dt.
+    std::vector<double>          virtual_mass, virtual_moment, viscous_moment_rate;
     std::vector<Eigen::Vector3d> previous_velocity, previous_omega;
     double                       previous_dt = 0;
   };

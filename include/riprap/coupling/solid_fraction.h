@@ -57,6 +57,12 @@ namespace riprap {
       /// The penalisation's mask: the same smoothed Heaviside centred `mask_offset`
       /// eps further in (with 1: 0 outside the surface and 1 deeper than 2 eps).
       double mask;
+      /// The gradient of the same smoothed Heaviside centred on the mask's outer
+      /// edge, (1 - mask_offset) eps outside the surface: the stress-divergence form
+      /// weighs the fluid's traction with it, where the penalisation leaves the fluid
+      /// free (inside, it holds it rigid, without viscous stress). With offset 1 it is
+      /// `gradient`.
+      dealii::Tensor<1, dim> traction_gradient;
     };
 
     /// @p quadrature is the one the fluid assembles with.

@@ -22,7 +22,7 @@ namespace riprap {
     unsigned int        velocity_degree       = 2;
     bool                rotational            = true;
     double              linear_tolerance      = 1e-8;
-    unsigned int        max_linear_iterations = 1000;
+    unsigned int        max_linear_iterations = 3000;
     enum class MomentumPreconditioner
     {
       automatic, ///< chosen by the scene (see .cc)
