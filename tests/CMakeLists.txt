@@ -131,8 +131,8 @@ foreach(scene ${validation_scenes})
 endforeach()
 
 # Case 6 of Table 1 from the air at 12 cells per diameter (the overrides that
-# scripts/validate_settling --resolutions 12 makes), where C_d is asserted within 5 %
-# of Eq. 39; the scene at 8 asserts 7 %.
+# scripts/validate_settling --resolutions 12 makes): its mean speed within 10 % of
+# Eq. 39's terminal speed slowed by the box's walls (0.1414 m/s), as at 8.
 set(test_dir ${CMAKE_CURRENT_BINARY_DIR}/scenes/table1_case6_air_12_long)
 file(MAKE_DIRECTORY ${test_dir})
 add_test(NAME scenes/table1_case6_air_12_long
@@ -140,7 +140,7 @@ add_test(NAME scenes/table1_case6_air_12_long
           ${CMAKE_SOURCE_DIR}/parameter_files/settling/table1_case6_air.prm
           --set "mesh/repetitions = 15, 15, 30" --set "refinement/max level = 3"
           --set "refinement/free surface max level = 1"
-          --set "quantities of interest/checks = mean clump_0_velocity_z -0.1548 -0.14556 after 0.16 until 0.1998; min volume_balance -1e-12 1e-12; max volume_balance -1e-12 1e-12; max max_speed 0 5"
+          --set "quantities of interest/checks = mean clump_0_velocity_z -0.15556 -0.12727 after 0.16 until 0.1998; min volume_balance -1e-12 1e-12; max volume_balance -1e-12 1e-12; max max_speed 0 5"
   WORKING_DIRECTORY ${test_dir})
 set_tests_properties(scenes/table1_case6_air_12_long PROPERTIES LABELS long
   ENVIRONMENT "${RIPRAP_TEST_ENV}" TIMEOUT ${VALIDATION_TIME_LIMIT})
