@@ -45,8 +45,7 @@ namespace riprap {
         virtual_moment.push_back(parameters.added_mass * densest_fluid / solid_density *
                                  type.principal_moments.maxCoeff());
         // pi mu d^3 with the volume-equivalent diameter is 6 mu V.
-        viscous_moment_rate.push_back(parameters.viscous_moment * 6 * viscosity *
-                                      type.volume);
+        turning_coefficient.push_back(6 * viscosity * type.volume);
         particles.set_added_inertia(k, virtual_mass[k], virtual_moment[k]);
       }
   }
@@ -83,11 +82,10 @@ namespace riprap {
             densest_fluid * clumps[k].velocity.norm() * diameter / viscosity;
           const double drag =
             3 * M_PI * viscosity * diameter * (1 + 0.15 * std::pow(reynolds, 0.687));
-          const double turning = M_PI * viscosity * std::pow(diameter, 3);
-          step =
-            std::min({step,
-                      (type.mass + virtual_mass[k]) / drag,
-                      (type.principal_moments.minCoeff() + virtual_moment[k]) / turning});
+          step = std::min({step,
+                           (type.mass + virtual_mass[k]) / drag,
+                           (type.principal_moments.minCoeff() + virtual_moment[k]) /
+                             turning_coefficient[k]});
         }
     return step;
   }
@@ -113,7 +111,8 @@ namespace riprap {
     previous_omega.resize(clumps.size());
     for (unsigned int k = 0; k < clumps.size(); ++k)
       {
-        const double moment = virtual_moment[k] + viscous_moment_rate[k] * dt;
+        const double moment =
+          virtual_moment[k] + parameters.viscous_moment * turning_coefficient[k] * dt;
         particles.set_added_inertia(k, virtual_mass[k], moment);
         clumps[k].external_force  = acting.force[k];
         clumps[k].external_torque = acting.torque[k];

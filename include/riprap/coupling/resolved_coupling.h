@@ -129,10 +129,11 @@ namespace riprap {
     const double                                             viscosity;
     dealii::TimerOutput                                     &timer;
     dealii::Vector<float>                                    cell_fraction;
-    /// The virtual mass and moment of each clump, k pi mu d^3 (the moment a fluid step
-    /// adds per unit of its length), and its velocity and angular velocity at the
-    /// start of the last fluid step, of length previous_dt.
-    std::vector<double>          virtual_mass, virtual_moment, viscous_moment_rate;
+    /// The virtual mass and moment of each clump, its steady Stokes torque coefficient
+    /// pi mu d^3 (the rotational bound of max_step(); `viscous virtual moment` times
+    /// it is the moment a fluid step adds per unit of its length), and its velocity
+    /// and angular velocity at the start of the last fluid step, of length previous_dt.
+    std::vector<double>          virtual_mass, virtual_moment, turning_coefficient;
     std::vector<Eigen::Vector3d> previous_velocity, previous_omega;
     double                       previous_dt = 0;
   };
