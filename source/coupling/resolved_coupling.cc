@@ -153,6 +153,16 @@ namespace riprap {
   }
 
   template <int dim>
+  void ResolvedCoupling<dim>::wake_band(const double           diameters,
+                                        const unsigned int     cells,
+                                        const unsigned int     level,
+                                        const double           lookahead,
+                                        dealii::Vector<float> &band) const
+  {
+    solids.wake_band(diameters, cells, level, lookahead, band);
+  }
+
+  template <int dim>
   bool ResolvedCoupling<dim>::takes_local_phase() const
   {
     return parameters.local_phase;

@@ -244,6 +244,15 @@ namespace riprap {
         low[d]  = clump_position[clump][d] - margin;
         high[d] = clump_position[clump][d] + margin;
       }
+    return cells_in_box(low, high);
+  }
+
+  template <int dim>
+  std::vector<
+    std::pair<dealii::BoundingBox<dim>, typename SolidFraction<dim>::CellIterator>>
+  SolidFraction<dim>::cells_in_box(const dealii::Point<dim> &low,
+                                   const dealii::Point<dim> &high) const
+  {
     std::vector<std::pair<dealii::BoundingBox<dim>, CellIterator>> found;
     cache.get_locally_owned_cell_bounding_boxes_rtree().query(
       boost::geometry::index::intersects(
@@ -279,6 +288,55 @@ namespace riprap {
                                      sphere_radius[s] - width;
               }
             if (near && !inside)
+              band[cell->active_cell_index()] = 1;
+          }
+      }
+  }
+
+  template <int dim>
+  void SolidFraction<dim>::wake_band(const double           diameters,
+                                     const unsigned int     cells,
+                                     const unsigned int     level,
+                                     const double           lookahead,
+                                     dealii::Vector<float> &band) const
+  {
+    band.reinit(triangulation.n_active_cells());
+    for (unsigned int k = 0; k < clump_position.size(); ++k)
+      {
+        const double speed = clump_velocity[k].norm();
+        if (speed == 0)
+          continue;
+        const Eigen::Vector3d ahead = clump_position[k] + lookahead * clump_velocity[k];
+        const Eigen::Vector3d behind =
+          clump_position[k] -
+          (diameters * 2 * bounding_radius[k] / speed) * clump_velocity[k];
+        const Eigen::Vector3d axis = ahead - behind;
+        const double          reach =
+          bounding_radius[k] + std::abs(offset[k]) + cells * largest_edge;
+        dealii::Point<dim> low, high;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            low[d]  = std::min(ahead[d], behind[d]) - reach;
+            high[d] = std::max(ahead[d], behind[d]) + reach;
+          }
+        for (const auto &[box, cell] : cells_in_box(low, high))
+          {
+            const double finest =
+              cell->minimum_vertex_distance() /
+              std::pow(2.0, std::max(0, static_cast<int>(level) - cell->level()));
+            const double radius =
+              bounding_radius[k] + std::abs(offset[k]) + cells * finest;
+            Eigen::Vector3d centre = Eigen::Vector3d::Zero(), half = centre;
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                centre[d] = 0.5 * (box.lower_bound(d) + box.upper_bound(d));
+                half[d]   = 0.5 * (box.upper_bound(d) - box.lower_bound(d));
+              }
+            // The distance from the box's centre to the axis segment, less the box's
+            // half-diagonal: a cell that may meet the cylinder counts.
+            const double along =
+              std::clamp((centre - behind).dot(axis) / axis.squaredNorm(), 0.0, 1.0);
+            if ((centre - behind - along * axis).norm() - half.norm() <= radius)
               band[cell->active_cell_index()] = 1;
           }
       }

@@ -37,15 +37,18 @@ namespace riprap {
                       Integer(0),
                       "Stop refining once the mesh would exceed about this many cells "
                       "(0: no limit).");
-    prm.declare_entry("indicators",
-                      "kelly velocity",
-                      List(Selection("kelly velocity|free surface|particle surface")),
-                      "Refinement indicators: 'kelly velocity' (scaled to a maximum of "
-                      "1, summed with the other such indicators, the top and bottom "
-                      "fractions flagged) and the bands 'free surface' (cells near "
-                      "alpha_1 = 1/2, at free surface max level) and 'particle "
-                      "surface' (cells near a clump's surface, at max level), the "
-                      "rest coarsened unless another indicator keeps them.");
+    prm.declare_entry(
+      "indicators",
+      "kelly velocity",
+      List(Selection("kelly velocity|free surface|particle surface|particle wake")),
+      "Refinement indicators: 'kelly velocity' (scaled to a maximum of "
+      "1, summed with the other such indicators, the top and bottom "
+      "fractions flagged) and the bands 'free surface' (cells near "
+      "alpha_1 = 1/2, at free surface max level), 'particle "
+      "surface' (cells near a clump's surface, at max level) and "
+      "'particle wake' (cells behind each moving clump, at particle "
+      "wake level), the rest coarsened unless another indicator "
+      "keeps them.");
     prm.declare_entry("free surface band cells",
                       "3",
                       Integer(1, 100),
@@ -66,6 +69,20 @@ namespace riprap {
                       "Half-width of the band around the clumps' surfaces in cells of "
                       "max level. The band always covers where each clump moves, at its "
                       "velocity, until the next adaptation.");
+    prm.declare_entry("particle wake length",
+                      "4",
+                      Double(0, 1000),
+                      "With the indicator 'particle wake': how far the wake band trails "
+                      "each clump against its velocity, in diameters of the clump's "
+                      "circumscribed sphere; the band is that sphere, widened by "
+                      "'particle band cells' cells of its level, swept back over this "
+                      "length, so that the wake's vortices are resolved where they "
+                      "form. Clumps at rest have none.");
+    prm.declare_entry("particle wake level",
+                      "-1",
+                      Integer(-1, 20),
+                      "Level of the cells of the wake band, between min level and max "
+                      "level; -1: max level.");
     prm.declare_entry("bands look ahead",
                       "false",
                       Bool(),
@@ -92,15 +109,21 @@ namespace riprap {
     bands_look_ahead        = prm.get_bool("bands look ahead");
     const int surface_level = prm.get_integer("free surface max level");
     free_surface_level      = surface_level < 0 ? maximum_level : surface_level;
+    wake_length             = prm.get_double("particle wake length");
+    const int level_of_wake = prm.get_integer("particle wake level");
+    wake_level              = level_of_wake < 0 ? maximum_level : level_of_wake;
     if (minimum_level > maximum_level)
       file.fail("refinement/min level",
                 "min level " + std::to_string(minimum_level) + " is above max level " +
                   std::to_string(maximum_level));
-    if (free_surface_level > maximum_level || free_surface_level < minimum_level)
-      file.fail("refinement/free surface max level",
-                "free surface max level " + std::to_string(free_surface_level) +
-                  " is outside min level " + std::to_string(minimum_level) +
-                  " to max level " + std::to_string(maximum_level));
+    for (const auto &[key, level] :
+         {std::make_pair("free surface max level", free_surface_level),
+          std::make_pair("particle wake level", wake_level)})
+      if (level > maximum_level || level < minimum_level)
+        file.fail(std::string("refinement/") + key,
+                  std::string(key) + " " + std::to_string(level) +
+                    " is outside min level " + std::to_string(minimum_level) +
+                    " to max level " + std::to_string(maximum_level));
     if (refine_fraction + coarsen_fraction > 1)
       file.fail("refinement/coarsen fraction",
                 "refine fraction + coarsen fraction must not exceed 1");
@@ -128,6 +151,19 @@ namespace riprap {
     const
   {
     return {particle_band_cells, maximum_level, true};
+  }
+
+  template <int dim>
+  typename AdaptiveRefinement<dim>::BandWidth AdaptiveRefinement<dim>::particle_wake()
+    const
+  {
+    return {particle_band_cells, wake_level, true};
+  }
+
+  template <int dim>
+  double AdaptiveRefinement<dim>::particle_wake_length() const
+  {
+    return wake_length;
   }
 
   template <int dim>

@@ -200,14 +200,26 @@ namespace riprap {
                             phase->free_surface_band(cells, level, lookahead, band);
                           });
     if (particles)
-      refinement.add_band("particle surface",
-                          refinement.particle_band(),
-                          [this](const unsigned int cells,
-                                 const unsigned int level,
-                                 const double       lookahead,
-                                 Vector<float>     &band) {
-                            coupling->surface_band(cells, level, lookahead, band);
-                          });
+      {
+        refinement.add_band("particle surface",
+                            refinement.particle_band(),
+                            [this](const unsigned int cells,
+                                   const unsigned int level,
+                                   const double       lookahead,
+                                   Vector<float>     &band) {
+                              coupling->surface_band(cells, level, lookahead, band);
+                            });
+        refinement.add_band(
+          "particle wake",
+          refinement.particle_wake(),
+          [this](const unsigned int cells,
+                 const unsigned int level,
+                 const double       lookahead,
+                 Vector<float>     &band) {
+            coupling->wake_band(
+              refinement.particle_wake_length(), cells, level, lookahead, band);
+          });
+      }
 
     control.parse_parameters(file);
     {

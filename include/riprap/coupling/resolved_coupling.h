@@ -86,6 +86,13 @@ namespace riprap {
                       double                 lookahead,
                       dealii::Vector<float> &band) const;
 
+    /// The band of the refinement indicator 'particle wake'.
+    void wake_band(double                 diameters,
+                   unsigned int           cells,
+                   unsigned int           level,
+                   double                 lookahead,
+                   dealii::Vector<float> &band) const;
+
     /// The cell-averaged solid fraction, for output (kept until the next call).
     void add_output_fields(dealii::DataOut<dim> &data_out);
 

@@ -117,6 +117,20 @@ namespace riprap {
                       double                 lookahead,
                       dealii::Vector<float> &band) const;
 
+    /**
+     * The refinement band of the clumps' wakes: 1 for this rank's active cells that
+     * meet a cylinder with round ends trailing each moving clump, of the radius of
+     * its circumscribed sphere widened by @p cells cells of @p level, from its
+     * centre (or from where it moves within @p lookahead seconds) back against its
+     * velocity over @p diameters of those spheres' diameters; 0 elsewhere and behind
+     * clumps at rest.
+     */
+    void wake_band(double                 diameters,
+                   unsigned int           cells,
+                   unsigned int           level,
+                   double                 lookahead,
+                   dealii::Vector<float> &band) const;
+
     /// The cell averages of the total solid fraction (capped at 1), per active cell.
     void cell_averages(dealii::Vector<float> &averages) const;
 
@@ -139,6 +153,9 @@ namespace riprap {
     /// centroid of @p clump.
     std::vector<std::pair<dealii::BoundingBox<dim>, CellIterator>> cells_around(
       unsigned int clump, double margin) const;
+    /// The cells of this rank whose boxes meet the box from @p low to @p high.
+    std::vector<std::pair<dealii::BoundingBox<dim>, CellIterator>> cells_in_box(
+      const dealii::Point<dim> &low, const dealii::Point<dim> &high) const;
     /// The integrals of alpha_s and |grad alpha_s| of each clump at the offsets.
     void integrate(std::vector<double> &volumes, std::vector<double> &areas) const;
 

@@ -48,6 +48,9 @@ namespace riprap {
     /// The widths of the bands riprap knows, as the file sets them.
     BandWidth free_surface_band() const;
     BandWidth particle_band() const;
+    BandWidth particle_wake() const;
+    /// How far the wake band trails each clump, in its circumscribed diameters.
+    double particle_wake_length() const;
 
     /// A band named in `indicators` that the scene can provide: the cells in it are
     /// refined to the band's level and kept there; without a fraction-based indicator the
@@ -96,6 +99,8 @@ namespace riprap {
     unsigned int           free_surface_band_cells = 3;
     unsigned int           free_surface_level      = 0;
     unsigned int           particle_band_cells     = 3;
+    double                 wake_length             = 0;
+    unsigned int           wake_level              = 0;
     bool                   bands_look_ahead        = false;
   };
 } // namespace riprap
