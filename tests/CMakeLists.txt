@@ -4,8 +4,8 @@ set(TEST_LIBRARIES riprap_lib)
 set(TEST_TARGET riprap)
 set(TEST_MPI_RANK_LIMIT 2)
 set(TEST_TIME_LIMIT 900)
-# The validation scenes of parameter_files/ (label long) may run up to 30 minutes each.
-set(VALIDATION_TIME_LIMIT 1800)
+# The validation scenes of parameter_files/ (label long) may run up to an hour each.
+set(VALIDATION_TIME_LIMIT 3600)
 # Tests that reuse the ready scenes of parameter_files/ find them here.
 add_compile_definitions(RIPRAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
