@@ -334,8 +334,9 @@ namespace riprap {
               }
             // The distance from the box's centre to the axis segment, less the box's
             // half-diagonal: a cell that may meet the cylinder counts.
+            const double span = axis.squaredNorm();
             const double along =
-              std::clamp((centre - behind).dot(axis) / axis.squaredNorm(), 0.0, 1.0);
+              span > 0 ? std::clamp((centre - behind).dot(axis) / span, 0.0, 1.0) : 0.0;
             if ((centre - behind - along * axis).norm() - half.norm() <= radius)
               band[cell->active_cell_index()] = 1;
           }
