@@ -89,6 +89,14 @@ namespace riprap {
   }
 
   template <int dim>
+  double SolidFraction<dim>::edge_at_level(const CellIterator &cell,
+                                           const unsigned int  level) const
+  {
+    return cell->minimum_vertex_distance() /
+           std::pow(2.0, std::max(0, static_cast<int>(level) - cell->level()));
+  }
+
+  template <int dim>
   double SolidFraction<dim>::cell_edge(const CellIterator &cell) const
   {
     return std::pow(cell->measure(), 1.0 / dim);
@@ -275,11 +283,9 @@ namespace riprap {
         const double reach  = bounding_radius[k] + std::abs(offset[k]) + travel;
         for (const auto &[box, cell] : cells_around(k, reach + cells * largest_edge))
           {
-            const double finest =
-              cell->minimum_vertex_distance() /
-              std::pow(2.0, std::max(0, static_cast<int>(level) - cell->level()));
-            const double width = cells * finest + travel + std::abs(offset[k]);
-            bool         near = false, inside = false;
+            const double width =
+              cells * edge_at_level(cell, level) + travel + std::abs(offset[k]);
+            bool near = false, inside = false;
             for (unsigned int s = first_sphere[k]; s < first_sphere[k + 1]; ++s)
               {
                 near = near ||
@@ -311,6 +317,7 @@ namespace riprap {
           clump_position[k] -
           (diameters * 2 * bounding_radius[k] / speed) * clump_velocity[k];
         const Eigen::Vector3d axis = ahead - behind;
+        const double          span = axis.squaredNorm();
         const double          reach =
           bounding_radius[k] + std::abs(offset[k]) + cells * largest_edge;
         dealii::Point<dim> low, high;
@@ -321,23 +328,19 @@ namespace riprap {
           }
         for (const auto &[box, cell] : cells_in_box(low, high))
           {
-            const double finest =
-              cell->minimum_vertex_distance() /
-              std::pow(2.0, std::max(0, static_cast<int>(level) - cell->level()));
-            const double radius =
-              bounding_radius[k] + std::abs(offset[k]) + cells * finest;
-            Eigen::Vector3d centre = Eigen::Vector3d::Zero(), half = centre;
+            const double radius = bounding_radius[k] + std::abs(offset[k]) +
+                                  cells * edge_at_level(cell, level);
+            const dealii::Point<dim> middle = box.center();
+            Eigen::Vector3d          centre = Eigen::Vector3d::Zero();
             for (unsigned int d = 0; d < dim; ++d)
-              {
-                centre[d] = 0.5 * (box.lower_bound(d) + box.upper_bound(d));
-                half[d]   = 0.5 * (box.upper_bound(d) - box.lower_bound(d));
-              }
+              centre[d] = middle[d];
+            const double half_diagonal = 0.5 * box.get_boundary_points().first.distance(
+                                                 box.get_boundary_points().second);
             // The distance from the box's centre to the axis segment, less the box's
             // half-diagonal: a cell that may meet the cylinder counts.
-            const double span = axis.squaredNorm();
             const double along =
               span > 0 ? std::clamp((centre - behind).dot(axis) / span, 0.0, 1.0) : 0.0;
-            if ((centre - behind - along * axis).norm() - half.norm() <= radius)
+            if ((centre - behind - along * axis).norm() - half_diagonal <= radius)
               band[cell->active_cell_index()] = 1;
           }
       }

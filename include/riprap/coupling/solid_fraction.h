@@ -149,6 +149,8 @@ namespace riprap {
                     const Eigen::Vector3d &x,
                     Eigen::Vector3d       &normal) const;
     double cell_epsilon(const CellIterator &cell) const;
+    /// The shortest edge of @p cell's descendants at @p level (its own if coarser).
+    double edge_at_level(const CellIterator &cell, unsigned int level) const;
     /// The cells of this rank whose boxes meet a box of half-width @p margin about the
     /// centroid of @p clump.
     std::vector<std::pair<dealii::BoundingBox<dim>, CellIterator>> cells_around(
