@@ -31,15 +31,18 @@ def read_table1():
     return cases
 
 
-def resolution_settings(scene, cells_per_diameter):
+def resolution_settings(scene, cells_per_diameter, repetitions=None):
     """Overrides that take @p scene, refined to 8 cells per diameter at its max level, to
-    4, 8 or 16 (a level less or more) or to 6 or 12 (three times the coarse cells and
-    two levels or one less); None for other numbers. A free-surface band held at its
-    own level moves by as many levels, so that the surface's cells keep their ratio to
-    the sphere's. With them the max level is the list's last item."""
+    4, 16 or 32 (a level less, one or two more) or to 6, 12 or 24 (three times the coarse
+    cells, a level below 8, 16 or 32); None for other numbers. A free-surface
+    band held at its own level moves by as many levels, so that the surface's cells keep
+    their ratio to the sphere's. @p repetitions: the coarse cells where they are not the
+    scene's. With them the max level is the list's last item."""
     with open(scene) as f:
         text = f.read()
-    repetitions = [int(v) for v in re.search(r"set repetitions = (.*)", text).group(1).split(",")]
+    if repetitions is None:
+        repetitions = [int(v)
+                       for v in re.search(r"set repetitions = (.*)", text).group(1).split(",")]
     level = int(re.search(r"set max level = (\d+)", text).group(1))
     thirds = cells_per_diameter % 3 == 0
     doublings = math.log2(cells_per_diameter / (12 if thirds else 8))
