@@ -148,8 +148,8 @@ set_tests_properties(scenes/table1_case6_air_12_long PROPERTIES LABELS long
 # Table 1 in the wide boxes of scripts/validate_settling (40 d, where Eq. 39 holds), at
 # the resolution and step that bring each within the issue's 5 %: the mean speed over the
 # last fifth such that C_d (Eq. 37) is within 5 % of Eq. 39 at its Re. The overrides are
-# those that validate_settling --boxes wide [--resolutions 12] makes; the bounds come from
-# Eq. 37 and 39, rounded inwards.
+# those that validate_settling --boxes wide [--resolutions 12] makes; the bounds
+# come from Eq. 37 and 39, rounded inwards.
 function(riprap_wide_settling_test name case check)
   set(test_dir ${CMAKE_CURRENT_BINARY_DIR}/scenes/${name}_long)
   file(MAKE_DIRECTORY ${test_dir})
@@ -185,12 +185,14 @@ riprap_wide_settling_test(table1_case3_wide 3 "mean clump_0_velocity_z -0.25853 
   "refinement/max level = 6"
   "simulation/max cfl = 0.25"
 )
+# Case 4 at 12 cells per diameter is +5.00 % with the band of 2 cells, +4.86 % with 4.
 riprap_wide_settling_test(table1_case4_wide_12 4 "mean clump_0_velocity_z -0.051772 -0.04836 after 0.4 until 0.4995"
   "mesh/box = 0, 0, 0 : 0.04, 0.04, 0.08"
   "particles/insertion one/positions = 0.02, 0.02, 0.072"
   "simulation/end time = 0.5"
   "mesh/repetitions = 15, 15, 30"
   "refinement/max level = 5"
+  "refinement/particle band cells = 4"
 )
 riprap_wide_settling_test(table1_case5_wide_12 5 "mean clump_0_velocity_z -0.1034 -0.096872 after 0.32 until 0.3996"
   "mesh/box = 0, 0, 0 : 0.04, 0.04, 0.08"
