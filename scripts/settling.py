@@ -80,12 +80,14 @@ def drag_coefficient(rho_f, rho_p, d, u):
     return 4 / 3 * (rho_p - rho_f) / rho_f * gravity * d / u ** 2
 
 
-def unbounded_velocity(rho_f, mu, rho_p, d):
-    """The terminal velocity Eq. 37 and Eq. 39 agree on, by fixed-point iteration."""
+def unbounded_velocity(rho_f, mu, rho_p, d, drag_factor=1):
+    """The terminal velocity Eq. 37 and Eq. 39 agree on, by fixed-point iteration; with
+    @p drag_factor, the speed at which Eq. 37's C_d is that factor times Eq. 39's (the
+    edges of a band of C_d around the law)."""
     u = (rho_p - rho_f) * gravity * d * d / (18 * mu)
     for _ in range(200):
         u = math.sqrt(4 / 3 * (rho_p - rho_f) / rho_f * gravity * d /
-                      drag_law(rho_f * u * d / mu))
+                      (drag_factor * drag_law(rho_f * u * d / mu)))
     return u
 
 

@@ -130,27 +130,9 @@ foreach(scene ${validation_scenes})
     ENVIRONMENT "${RIPRAP_TEST_ENV}" TIMEOUT ${VALIDATION_TIME_LIMIT})
 endforeach()
 
-# Case 6 of Table 1 from the air at 12 cells per diameter (the overrides that
-# scripts/validate_settling --resolutions 12 makes): its mean speed within 10 % of
-# Eq. 39's terminal speed slowed by the box's walls (0.1414 m/s), as at 8.
-set(test_dir ${CMAKE_CURRENT_BINARY_DIR}/scenes/table1_case6_air_12_long)
-file(MAKE_DIRECTORY ${test_dir})
-add_test(NAME scenes/table1_case6_air_12_long
-  COMMAND mpirun -np 2 $<TARGET_FILE:riprap>
-          ${CMAKE_SOURCE_DIR}/parameter_files/settling/table1_case6_air.prm
-          --set "mesh/repetitions = 15, 15, 30" --set "refinement/max level = 3"
-          --set "refinement/free surface max level = 1"
-          --set "quantities of interest/checks = mean clump_0_velocity_z -0.15556 -0.12727 after 0.16 until 0.1998; min volume_balance -1e-12 1e-12; max volume_balance -1e-12 1e-12; max max_speed 0 5"
-  WORKING_DIRECTORY ${test_dir})
-set_tests_properties(scenes/table1_case6_air_12_long PROPERTIES LABELS long
-  ENVIRONMENT "${RIPRAP_TEST_ENV}" TIMEOUT ${VALIDATION_TIME_LIMIT})
-
-# Table 1 in the wide boxes of scripts/validate_settling (40 d, where Eq. 39 holds), at
-# the resolution and step that bring each within the issue's 5 %: the mean speed over the
-# last fifth such that C_d (Eq. 37) is within 5 % of Eq. 39 at its Re. The overrides are
-# those that validate_settling --boxes wide [--resolutions 12] makes; the bounds
-# come from Eq. 37 and 39, rounded inwards.
-function(riprap_wide_settling_test name case check)
+# A settling scene of parameter_files/settling/ with overrides (the trailing arguments)
+# and its own check, on 2 ranks (label long).
+function(riprap_settling_test name scene check)
   set(test_dir ${CMAKE_CURRENT_BINARY_DIR}/scenes/${name}_long)
   file(MAKE_DIRECTORY ${test_dir})
   set(overrides)
@@ -159,26 +141,42 @@ function(riprap_wide_settling_test name case check)
   endforeach()
   add_test(NAME scenes/${name}_long
     COMMAND mpirun -np 2 $<TARGET_FILE:riprap>
-            ${CMAKE_SOURCE_DIR}/parameter_files/settling/table1_case${case}.prm ${overrides}
+            ${CMAKE_SOURCE_DIR}/parameter_files/settling/${scene} ${overrides}
             --set "quantities of interest/checks = ${check}"
     WORKING_DIRECTORY ${test_dir})
   set_tests_properties(scenes/${name}_long PROPERTIES LABELS long
     ENVIRONMENT "${RIPRAP_TEST_ENV}" TIMEOUT ${VALIDATION_TIME_LIMIT})
 endfunction()
 
-riprap_wide_settling_test(table1_case1_wide 1 "mean clump_0_velocity_z -0.050202 -0.045642 after 1.6 until 1.998"
+# Case 6 of Table 1 from the air at 12 cells per diameter (the overrides that
+# scripts/validate_settling --resolutions 12 makes): its mean speed within 10 % of
+# Eq. 39's terminal speed slowed by the box's walls (0.1414 m/s), as at 8.
+riprap_settling_test(table1_case6_air_12 table1_case6_air.prm
+  "mean clump_0_velocity_z -0.15556 -0.12727 after 0.16 until 0.1998; min volume_balance -1e-12 1e-12; max volume_balance -1e-12 1e-12; max max_speed 0 5"
+  "mesh/repetitions = 15, 15, 30"
+  "refinement/max level = 3"
+  "refinement/free surface max level = 1"
+)
+
+# Table 1 in the wide boxes of scripts/validate_settling (40 d, where Eq. 39 holds), at
+# the resolution and step that bring each within the issue's 5 %: the mean speed over the
+# last fifth such that C_d (Eq. 37) is within 5 % of Eq. 39 at its Re. The overrides are
+# those that validate_settling --boxes wide [--resolutions 12] makes; the bounds are
+# settling.unbounded_velocity(..., drag_factor = 0.95 and 1.05), rounded inwards.
+
+riprap_settling_test(table1_case1_wide table1_case1.prm "mean clump_0_velocity_z -0.050202 -0.045642 after 1.6 until 1.998"
   "mesh/box = 0, 0, 0 : 0.4, 0.4, 0.4"
   "particles/insertion one/positions = 0.2, 0.2, 0.32"
   "simulation/end time = 2"
   "refinement/max level = 6"
 )
-riprap_wide_settling_test(table1_case2_wide 2 "mean clump_0_velocity_z -0.10087 -0.091934 after 1.2 until 1.4985"
+riprap_settling_test(table1_case2_wide table1_case2.prm "mean clump_0_velocity_z -0.10087 -0.091934 after 1.2 until 1.4985"
   "mesh/box = 0, 0, 0 : 0.4, 0.4, 0.6"
   "particles/insertion one/positions = 0.2, 0.2, 0.52"
   "simulation/end time = 1.5"
   "refinement/max level = 5"
 )
-riprap_wide_settling_test(table1_case3_wide 3 "mean clump_0_velocity_z -0.25853 -0.23888 after 1.6 until 1.998"
+riprap_settling_test(table1_case3_wide table1_case3.prm "mean clump_0_velocity_z -0.25853 -0.23888 after 1.6 until 1.998"
   "mesh/box = 0, 0, 0 : 1.6, 1.6, 1.6"
   "particles/insertion one/positions = 0.8, 0.8, 1.28"
   "simulation/end time = 2"
@@ -186,7 +184,7 @@ riprap_wide_settling_test(table1_case3_wide 3 "mean clump_0_velocity_z -0.25853 
   "simulation/max cfl = 0.25"
 )
 # Case 4 at 12 cells per diameter is +5.00 % with the band of 2 cells, +4.86 % with 4.
-riprap_wide_settling_test(table1_case4_wide_12 4 "mean clump_0_velocity_z -0.051772 -0.04836 after 0.4 until 0.4995"
+riprap_settling_test(table1_case4_wide_12 table1_case4.prm "mean clump_0_velocity_z -0.051772 -0.04836 after 0.4 until 0.4995"
   "mesh/box = 0, 0, 0 : 0.04, 0.04, 0.08"
   "particles/insertion one/positions = 0.02, 0.02, 0.072"
   "simulation/end time = 0.5"
@@ -194,14 +192,14 @@ riprap_wide_settling_test(table1_case4_wide_12 4 "mean clump_0_velocity_z -0.051
   "refinement/max level = 5"
   "refinement/particle band cells = 4"
 )
-riprap_wide_settling_test(table1_case5_wide_12 5 "mean clump_0_velocity_z -0.1034 -0.096872 after 0.32 until 0.3996"
+riprap_settling_test(table1_case5_wide_12 table1_case5.prm "mean clump_0_velocity_z -0.1034 -0.096872 after 0.32 until 0.3996"
   "mesh/box = 0, 0, 0 : 0.04, 0.04, 0.08"
   "particles/insertion one/positions = 0.02, 0.02, 0.072"
   "simulation/end time = 0.4"
   "mesh/repetitions = 15, 15, 30"
   "refinement/max level = 5"
 )
-riprap_wide_settling_test(table1_case6_wide 6 "mean clump_0_velocity_z -0.1548 -0.14557 after 0.64 until 0.7992"
+riprap_settling_test(table1_case6_wide table1_case6.prm "mean clump_0_velocity_z -0.1548 -0.14557 after 0.64 until 0.7992"
   "mesh/box = 0, 0, 0 : 0.08, 0.08, 0.16"
   "particles/insertion one/positions = 0.04, 0.04, 0.144"
   "simulation/end time = 0.8"
