@@ -25,10 +25,12 @@ def foam_dictionary(path, kind, body):
         f.write(header + body)
 
 
-def write_case(case, size, cells, column, end_time, ranks, write_interval=0.02):
+def write_case(case, size, cells, column, end_time, ranks, write_interval=0.02,
+               courant=0.5):
     """The case folder of a water column column = (x, y, z) in the corner x = y = z = 0
     of a box size = (length, width, height) with walls and an open top, on the uniform
     mesh cells = (nx, ny, nz); ny = 1 makes it the plane problem (front and back empty).
+    courant: interFoam's maxCo and maxAlphaCo.
     """
     length, width, height = size
     nx, ny, nz = cells
@@ -65,8 +67,8 @@ timeFormat general;
 timePrecision 6;
 runTimeModifiable no;
 adjustTimeStep yes;
-maxCo 0.5;
-maxAlphaCo 0.5;
+maxCo {courant};
+maxAlphaCo {courant};
 maxDeltaT 1;
 """)
     foam_dictionary(os.path.join(case, "system", "fvSchemes"), "dictionary", """
