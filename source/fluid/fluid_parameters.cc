@@ -71,13 +71,16 @@ namespace riprap {
       "0.02 where the density varies, 0 at uniform density.");
     prm.declare_entry(
       "grad-div cells",
-      "band and light phase",
-      Selection("band and light phase|all"),
-      "Where the density varies, the cells in which the grad-div term acts: those of "
-      "the free surface's band (the density changing across the cell or the step) and "
-      "those of the lighter phase, where the velocity's error from the pressure's is "
-      "largest; left out of the denser phase, where it adds drag round penalised "
-      "clumps (doc/method.md); or every cell. At uniform density: every cell.");
+      "auto",
+      Selection("auto|band and light phase|all"),
+      "Where the density varies, the cells in which the grad-div term acts: 'band and "
+      "light phase' those of the free surface's band (the density changing across the "
+      "cell or the step) and those of the lighter phase, where the velocity's error "
+      "from the pressure's is largest, left out of the denser phase, where it adds "
+      "drag round penalised clumps (doc/method.md); 'all' every cell; 'auto' the "
+      "first where clumps are in the scene, else the second (without the term in the "
+      "denser phase the momentum solve of a dam break took 24 GMRES iterations a step "
+      "against 14). At uniform density: every cell.");
     prm.declare_entry(
       "entropy viscosity",
       "0",
@@ -171,7 +174,9 @@ namespace riprap {
                                 : MomentumPreconditioner::matrix_free;
     momentum_rebuild        = prm.get_integer("momentum preconditioner rebuild");
     grad_div                = automatic_or_number(file, "fluid/grad-div penalty");
-    grad_div_in_heavy_phase = prm.get("grad-div cells") == "all";
+    const std::string grad_div_cells = prm.get("grad-div cells");
+    grad_div_in_heavy_phase =
+      grad_div_cells == "auto" ? std::nullopt : std::optional(grad_div_cells == "all");
     entropy_viscosity       = prm.get_double("entropy viscosity");
     entropy_residual        = prm.get_double("entropy residual factor");
     const std::string walls = prm.get("no-slip walls");

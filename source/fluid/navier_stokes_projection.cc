@@ -204,8 +204,12 @@ namespace riprap {
     coefficients = std::move(new_coefficients);
     // Where the density varies the momentum step needs the grad-div term
     // (doc/method.md).
-    const bool varying      = !coefficients->uniform_density();
-    grad_div_coefficient    = parameters.grad_div.value_or(varying ? 0.02 : 0.0);
+    const bool varying   = !coefficients->uniform_density();
+    grad_div_coefficient = parameters.grad_div.value_or(varying ? 0.02 : 0.0);
+    // Without clumps the denser phase has no reason to go without the term, which cut
+    // the dam-break channel's momentum iterations by a third to a half (doc/method.md).
+    grad_div_in_heavy_phase =
+      parameters.grad_div_in_heavy_phase.value_or(!coefficients->penalises());
     entropy_viscosity_limit = parameters.entropy_viscosity;
     using Walls             = FluidParameters::NoSlipWalls;
     weak_walls              = parameters.no_slip_walls == Walls::weak ||
@@ -873,7 +877,7 @@ namespace riprap {
         const bool heavy =
           variable_density && !in_band && highest_density > heavy_density;
         const double cell_grad_div =
-          parameters.grad_div_in_heavy_phase || !heavy ? grad_div_coefficient : 0.0;
+          grad_div_in_heavy_phase || !heavy ? grad_div_coefficient : 0.0;
         // The mass balance R = (rho^(n+1) - rho^n) / dt + div(rho_m u*) at the points.
         // The energy-consistent form (below) is the advective form plus a drag
         // R/2 u^(n+1); the advective form, here with the BDF2 difference,

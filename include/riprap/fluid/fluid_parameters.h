@@ -38,9 +38,10 @@ namespace riprap {
     std::optional<double> grad_div;
     /// Whether the grad-div term acts in the denser phase outside the surface's band
     /// too; else, where the density varies, only in the band and the lighter phase.
-    bool   grad_div_in_heavy_phase = false;
-    double entropy_viscosity       = 0;
-    double entropy_residual        = 1;
+    /// Empty: chosen by the scene (see .cc).
+    std::optional<bool> grad_div_in_heavy_phase;
+    double              entropy_viscosity = 0;
+    double              entropy_residual  = 1;
     enum class NoSlipWalls
     {
       automatic, ///< chosen by the scene (see .cc)

@@ -244,7 +244,8 @@ namespace riprap {
     std::vector<typename dealii::DoFHandler<dim>::active_cell_iterator>
                                                          owned_velocity_cells;
     mutable std::map<dealii::types::boundary_id, Vector> boundary_markers;
-    double grad_div_coefficient = 0; ///< c of c rho h^2 (a0/dt) (div u, div v)
+    double grad_div_coefficient    = 0;    ///< c of c rho h^2 (a0/dt) (div u, div v)
+    bool   grad_div_in_heavy_phase = true; ///< outside the band where rho varies
     /// Where the density changes by more than this share of its contrast, across a
     /// cell or over the step, the cell is in the surface's band.
     static constexpr double interface_density_change = 1e-3;
