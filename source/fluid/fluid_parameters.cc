@@ -79,8 +79,8 @@ namespace riprap {
       "from the pressure's is largest, left out of the denser phase, where it adds "
       "drag round penalised clumps (doc/method.md); 'all' every cell; 'auto' the "
       "first where clumps are in the scene, else the second (without the term in the "
-      "denser phase the momentum solve of a dam break took 24 GMRES iterations a step "
-      "against 14). At uniform density: every cell.");
+      "denser phase the momentum solve of a dam break took 27 GMRES iterations a step "
+      "against 18). At uniform density: every cell.");
     prm.declare_entry(
       "entropy viscosity",
       "0",

@@ -207,7 +207,7 @@ namespace riprap {
     const bool varying   = !coefficients->uniform_density();
     grad_div_coefficient = parameters.grad_div.value_or(varying ? 0.02 : 0.0);
     // Without clumps the denser phase has no reason to go without the term, which cut
-    // the dam-break channel's momentum iterations by a third to a half (doc/method.md).
+    // the dam-break channel's momentum iterations by a third (doc/method.md).
     grad_div_in_heavy_phase =
       parameters.grad_div_in_heavy_phase.value_or(!coefficients->penalises());
     entropy_viscosity_limit = parameters.entropy_viscosity;
