@@ -13,7 +13,7 @@ root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # RIPRAP names another build's executable (a copy that a rebuild does not touch).
 riprap = os.environ.get("RIPRAP", os.path.join(root, "build", "riprap"))
 gravity = 9.81
-table1 = os.path.join(os.path.dirname(root), "shared", "reference", "sphere_settling_table1.csv")
+table1 = os.path.join(root, "doc", "reference", "sphere_settling_table1.csv")
 
 
 def read_table1():

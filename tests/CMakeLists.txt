@@ -105,13 +105,12 @@ add_test(NAME scenes/particle_band_and_kelly
 set_tests_properties(scenes/particle_band_and_kelly PROPERTIES LABELS quick
   ENVIRONMENT "${RIPRAP_TEST_ENV}" TIMEOUT ${TEST_TIME_LIMIT})
 
-# The paper's rock pile, formed dry (a ready scene with its own checks; label long).
-set(rock_pile_dir ${CMAKE_CURRENT_BINARY_DIR}/scenes/rock_pile_long)
-file(MAKE_DIRECTORY ${rock_pile_dir})
-add_test(NAME scenes/rock_pile_long
-  COMMAND $<TARGET_FILE:riprap> ${CMAKE_SOURCE_DIR}/parameter_files/rock_pile.prm
-  WORKING_DIRECTORY ${rock_pile_dir})
-set_tests_properties(scenes/rock_pile_long PROPERTIES LABELS long
+# The paper's rock pile, formed dry in two stages (ready scenes, the second with its
+# checks of the pile's shape; label long).
+add_test(NAME dem/rock_pile_formation_long
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem/check_pile_formation.sh $<TARGET_FILE:riprap>
+          ${CMAKE_SOURCE_DIR}/parameter_files/rock_pile)
+set_tests_properties(dem/rock_pile_formation_long PROPERTIES LABELS long
   ENVIRONMENT "${RIPRAP_TEST_ENV}" TIMEOUT ${TEST_TIME_LIMIT})
 
 # The paper's settling cases (Table 1, its clumps and disks), the two spheres' drafting,
@@ -211,6 +210,12 @@ riprap_settling_test(table1_case6_wide_12 table1_case6.prm "mean clump_0_velocit
   "refinement/max level = 5"
   "refinement/indicators = particle surface, particle wake"
 )
+
+# A scene of particles starts from another's final clump state where that one ended.
+add_test(NAME io/clump_state_file
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/io/check_clump_state.sh $<TARGET_FILE:riprap>
+          ${CMAKE_CURRENT_SOURCE_DIR}/dem/falling_rocks.prm)
+set_tests_properties(io/clump_state_file PROPERTIES LABELS quick ENVIRONMENT "${RIPRAP_TEST_ENV}")
 
 # A scene of particles only, interrupted and resumed, continues exactly.
 add_test(NAME io/dem_restart

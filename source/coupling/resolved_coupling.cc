@@ -39,6 +39,7 @@ namespace riprap {
     const auto &clumps = particles.clumps();
     for (unsigned int k = 0; k < clumps.size(); ++k)
       {
+        initial_positions.push_back(clumps[k].position);
         const auto  &type          = particles.type(clumps[k].type);
         const double solid_density = type.mass / type.volume;
         virtual_mass.push_back(parameters.added_mass * densest_fluid * type.volume);
@@ -101,10 +102,8 @@ namespace riprap {
   template <int dim>
   void ResolvedCoupling<dim>::move_particles(const double dt)
   {
-    const auto &acting = parameters.force == CouplingParameters::Force::stress_divergence
-                           ? loads->stress_divergence()
-                           : loads->momentum_exchange();
-    auto       &clumps = particles.clumps();
+    const auto &acting     = acting_loads();
+    auto       &clumps     = particles.clumps();
     const bool accelerated = previous_velocity.size() == clumps.size() && previous_dt > 0;
     previous_velocity.resize(clumps.size());
     previous_omega.resize(clumps.size());
@@ -132,6 +131,15 @@ namespace riprap {
     }
     locate();
     penalty->set_time_step(dt);
+  }
+
+  template <int dim>
+  const typename HydrodynamicLoads<dim>::Loads &ResolvedCoupling<dim>::acting_loads()
+    const
+  {
+    return parameters.force == CouplingParameters::Force::stress_divergence
+             ? loads->stress_divergence()
+             : loads->momentum_exchange();
   }
 
   template <int dim>
@@ -172,7 +180,7 @@ namespace riprap {
   void ResolvedCoupling<dim>::visit_cells_around(const double       cells,
                                                  const CellVisitor &visit)
   {
-    solids.cell_averages(cell_fraction);
+    cell_solid_fractions();
     solids.visit_cells_around(
       cells,
       [&](const auto        &cell,
@@ -195,9 +203,15 @@ namespace riprap {
   template <int dim>
   void ResolvedCoupling<dim>::add_output_fields(dealii::DataOut<dim> &data_out)
   {
-    solids.cell_averages(cell_fraction);
     data_out.add_data_vector(
-      cell_fraction, "solid_fraction", dealii::DataOut<dim>::type_cell_data);
+      cell_solid_fractions(), "solid_fraction", dealii::DataOut<dim>::type_cell_data);
+  }
+
+  template <int dim>
+  const dealii::Vector<float> &ResolvedCoupling<dim>::cell_solid_fractions()
+  {
+    solids.cell_averages(cell_fraction);
+    return cell_fraction;
   }
 
   template <int dim>
@@ -215,9 +229,16 @@ namespace riprap {
                                    "contact_force"})
         for (const char axis : {'x', 'y', 'z'})
           columns.push_back("clump_" + std::to_string(k) + "_" + quantity + "_" + axis);
-    columns.emplace_back("solid_cells");
-    columns.emplace_back("solid_volume_error");
-    columns.emplace_back("contacts");
+    for (const char *column : {"solid_cells",
+                               "solid_volume_error",
+                               "contacts",
+                               "mean_fluid_force",
+                               "norm_of_mean_fluid_force",
+                               "mean_contact_force",
+                               "mean_clump_contact_force",
+                               "max_clump_speed",
+                               "moved_clumps"})
+      columns.emplace_back(column);
     return columns;
   }
 
@@ -248,7 +269,28 @@ namespace riprap {
         worst, std::abs(solids.integrated_volumes()[k] / solids.clump_volumes()[k] - 1));
     row.push_back(worst);
     // Collective: the contacts are counted over all ranks.
-    row.push_back(particles.contact_statistics().sphere_contacts);
+    const dem::ContactStatistics contacts = particles.contact_statistics();
+    row.push_back(contacts.sphere_contacts);
+
+    const auto     &fluid          = acting_loads().force;
+    double          mean_magnitude = 0, fastest = 0;
+    Eigen::Vector3d mean  = Eigen::Vector3d::Zero();
+    unsigned int    moved = 0;
+    for (unsigned int k = 0; k < clumps.size(); ++k)
+      {
+        mean_magnitude += fluid[k].norm() / clumps.size();
+        mean += fluid[k] / clumps.size();
+        fastest = std::max(fastest, clumps[k].velocity.norm());
+        moved += (clumps[k].position - initial_positions[k]).norm() >
+                 particles.type(clumps[k].type).circumscribed_radius;
+      }
+    row.insert(row.end(),
+               {mean_magnitude,
+                mean.norm(),
+                contacts.mean_force,
+                contacts.mean_clump_force,
+                fastest,
+                static_cast<double>(moved)});
   }
 
   template <int dim>

@@ -63,6 +63,47 @@ namespace riprap::dem {
       return Eigen::Quaterniond(Eigen::AngleAxisd(v[0] * M_PI / 180, axis.normalized()));
     }
 
+    /// The clumps of a state file, each where the file puts it, refused when its
+    /// centroid lies outside the domain or it reaches into a wall.
+    void insert_from_state_file(const Insertion           &insertion,
+                                const std::vector<Wall>   &walls,
+                                const Eigen::AlignedBox3d &domain,
+                                ParticleSystem            &system)
+    {
+      for (std::size_t k = 0; k < insertion.records.size(); ++k)
+        {
+          const ClumpRecord &record = insertion.records[k];
+          const auto         fail   = [&](const std::string &message) {
+            throw InputError(insertion.state_file, record.line, "", message);
+          };
+          if (!domain.contains(record.centroid))
+            fail("the clump's centroid " + format_number(record.centroid[0]) + ", " +
+                 format_number(record.centroid[1]) + ", " +
+                 format_number(record.centroid[2]) + " lies outside the domain");
+          const unsigned int t    = insertion.record_templates[k];
+          const ClumpType   &type = system.type(t);
+          system.add_clump(t,
+                           record.centroid - record.orientation * type.template_centroid,
+                           record.orientation,
+                           record.velocity,
+                           record.angular_velocity,
+                           insertion.motion);
+          const auto &x = system.sphere_positions();
+          const auto &r = system.sphere_radii();
+          for (std::size_t s = x.size() - type.body_spheres.size(); s < x.size(); ++s)
+            for (const Wall &wall : walls)
+              {
+                const double overlap =
+                  r[s] - (x[s] - wall.point).dot(wall.normal.normalized());
+                if (overlap > wall_overlap_tolerance * r[s])
+                  fail("the clump reaches " + format_number(overlap) + " m into wall " +
+                       std::to_string(wall.id) + " (more than " +
+                       format_number(wall_overlap_tolerance) +
+                       " of its sub-sphere's radius)");
+              }
+        }
+    }
+
     Eigen::Quaterniond random_orientation(std::mt19937 &generator)
     {
       std::normal_distribution<double> normal(0, 1);
@@ -188,13 +229,28 @@ namespace riprap::dem {
     for (const auto &name : names_in(opened, "insertion"))
       {
         ScopedSubsection insertion(prm, "insertion " + name);
-        prm.declare_entry("template", "", Anything(), "The clump template to insert.");
+        prm.declare_entry("template",
+                          "",
+                          Anything(),
+                          "The clump template to insert (not for method = file, whose "
+                          "lines name their templates).");
         prm.declare_entry("method",
                           "lattice",
-                          Selection("lattice|random|list"),
+                          Selection("lattice|random|list|file"),
                           "lattice: a cubic lattice filling the region from its lower "
                           "corner; random: random positions without overlap; list: the "
-                          "'positions' given.");
+                          "'positions' given; file: the clumps of a clump state file "
+                          "('file'), as a scene of particles writes it at its end.");
+        prm.declare_entry(
+          "file",
+          "",
+          Anything(),
+          "For method = file: a clump state file (relative to the scene file), a CSV "
+          "line per clump 'template,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz': the name of a "
+          "template of this scene, the centroid [m], the unit quaternion turning the "
+          "template's frame into space, velocity [m/s] and angular velocity [rad/s]; "
+          "lines starting with '#' and the header are skipped. 'region', 'count', "
+          "'orientation' and 'velocity' do not apply.");
         prm.declare_entry(
           "region",
           "0, 0, 0 : 1, 1, 1",
@@ -361,18 +417,49 @@ namespace riprap::dem {
         const std::string path = section + "/insertion " + name;
         ScopedSubsection  s(prm, "insertion " + name);
         Insertion         insertion;
-        insertion.name     = name;
-        insertion.key_path = path;
-        const auto found   = template_index.find(prm.get("template"));
-        if (found == template_index.end())
-          file.fail(path + "/template",
-                    "there is no 'subsection template " + prm.get("template") + "'");
-        insertion.template_index = found->second;
+        insertion.name           = name;
+        insertion.key_path       = path;
         const std::string method = prm.get("method");
         insertion.method         = method == "lattice"  ? Insertion::Method::lattice
                                    : method == "random" ? Insertion::Method::random
-                                                        : Insertion::Method::list;
-        const auto corners       = split_list(prm.get("region"), ':');
+                                   : method == "list"   ? Insertion::Method::list
+                                                        : Insertion::Method::file;
+        if (insertion.method == Insertion::Method::file)
+          {
+            std::filesystem::path state_file = prm.get("file");
+            if (state_file.empty())
+              file.fail(path + "/file", "method = file needs a clump state file");
+            if (state_file.is_relative())
+              state_file =
+                std::filesystem::path(file.file_name()).parent_path() / state_file;
+            if (!std::filesystem::is_regular_file(state_file))
+              file.fail(path + "/file",
+                        "cannot find the clump state file " + state_file.string());
+            insertion.state_file = state_file.string();
+            insertion.records    = read_clump_state(insertion.state_file);
+            for (const auto &record : insertion.records)
+              {
+                const auto named = template_index.find(record.template_name);
+                if (named == template_index.end())
+                  throw InputError(insertion.state_file,
+                                   record.line,
+                                   "",
+                                   "there is no 'subsection template " +
+                                     record.template_name + "' in the scene " +
+                                     file.file_name());
+                insertion.record_templates.push_back(named->second);
+              }
+            insertion.template_index = insertion.record_templates.front();
+          }
+        else
+          {
+            const auto found = template_index.find(prm.get("template"));
+            if (found == template_index.end())
+              file.fail(path + "/template",
+                        "there is no 'subsection template " + prm.get("template") + "'");
+            insertion.template_index = found->second;
+          }
+        const auto corners = split_list(prm.get("region"), ':');
         if (corners.size() != 2)
           file.fail(path + "/region", "expected 'x0, y0, z0 : x1, y1, z1'");
         insertion.region_low  = parse_vector(file, path + "/region", corners[0]);
@@ -408,11 +495,12 @@ namespace riprap::dem {
       }
   }
 
-  ParticleSystem build_particle_system(const ParticleParameters &parameters,
-                                       const std::vector<Wall>  &walls,
-                                       const ParameterFile      &file,
-                                       const double              start_time,
-                                       const MPI_Comm            communicator)
+  ParticleSystem build_particle_system(const ParticleParameters  &parameters,
+                                       const std::vector<Wall>   &walls,
+                                       const Eigen::AlignedBox3d &domain,
+                                       const ParameterFile       &file,
+                                       const double               start_time,
+                                       const MPI_Comm             communicator)
   {
     double largest_radius = 0;
     for (const auto &t : parameters.templates)
@@ -484,12 +572,15 @@ namespace riprap::dem {
           insertion.region_low + Eigen::Vector3d::Constant(radius);
         const Eigen::Vector3d high =
           insertion.region_high - Eigen::Vector3d::Constant(radius);
-        if (insertion.method != Insertion::Method::list &&
+        if ((insertion.method == Insertion::Method::lattice ||
+             insertion.method == Insertion::Method::random) &&
             (high.array() < low.array()).any())
           file.fail(insertion.key_path + "/region",
                     "the region is smaller than one clump (circumscribed diameter " +
                       format_number(2 * radius) + " m)");
-        if (insertion.method == Insertion::Method::list)
+        if (insertion.method == Insertion::Method::file)
+          insert_from_state_file(insertion, walls, domain, system);
+        else if (insertion.method == Insertion::Method::list)
           for (const auto &p : insertion.positions)
             place(p);
         else if (insertion.method == Insertion::Method::lattice)

@@ -5,13 +5,11 @@
 #include <unordered_map>
 
 namespace riprap::dem {
-  PileProfile measure_pile(const ParticleSystem &system,
-                           const double          x_low,
-                           const double          x_high,
-                           const unsigned int    bins,
-                           const double          floor,
-                           const double          y_low,
-                           const double          y_high)
+  std::vector<double> surface_profile(const ParticleSystem &system,
+                                      const double          x_low,
+                                      const double          x_high,
+                                      const unsigned int    bins,
+                                      const double          floor)
   {
     const double        width = (x_high - x_low) / bins;
     std::vector<double> top(bins, 0.0);
@@ -23,7 +21,22 @@ namespace riprap::dem {
         if (bin >= 0 && bin < static_cast<int>(bins))
           top[bin] = std::max(top[bin], x[s][2] + r[s] - floor);
       }
-    PileProfile pile;
+    return top;
+  }
+
+  PileProfile measure_pile(const ParticleSystem &system,
+                           const double          x_low,
+                           const double          x_high,
+                           const unsigned int    bins,
+                           const double          floor,
+                           const double          y_low,
+                           const double          y_high)
+  {
+    const double              width = (x_high - x_low) / bins;
+    const std::vector<double> top   = surface_profile(system, x_low, x_high, bins, floor);
+    const auto               &x     = system.sphere_positions();
+    const auto               &r     = system.sphere_radii();
+    PileProfile               pile;
     pile.height = *std::max_element(top.begin(), top.end());
 
     // Spheres hashed into cells of the largest diameter, to test sample points.
@@ -83,8 +96,17 @@ namespace riprap::dem {
           ++n;
         }
     if (n >= 2 && n * s_xx - s_x * s_x > 0)
-      pile.slope =
-        std::atan(std::abs((n * s_xh - s_x * s_h) / (n * s_xx - s_x * s_x))) * 180 / M_PI;
+      {
+        const double rise = (n * s_xh - s_x * s_h) / (n * s_xx - s_x * s_x);
+        pile.slope        = std::atan(std::abs(rise)) * 180 / M_PI;
+        if (rise != 0)
+          {
+            // The fitted flank meets the floor at its toe; the heap leans on the wall
+            // the flank rises towards.
+            const double toe = -(s_h - rise * s_x) / n / rise;
+            pile.length      = rise > 0 ? x_high - toe : toe - x_low;
+          }
+      }
     return pile;
   }
 } // namespace riprap::dem

@@ -44,6 +44,21 @@ namespace riprap {
     return walls;
   }
 
+  Eigen::AlignedBox3d domain_of_box(const MeshParameters &mesh)
+  {
+    return Eigen::AlignedBox3d(
+      Eigen::Vector3d(mesh.box_lower[0], mesh.box_lower[1], mesh.box_lower[2]),
+      Eigen::Vector3d(mesh.box_upper[0], mesh.box_upper[1], mesh.box_upper[2]));
+  }
+
+  void write_final_clump_state(const dem::ParticleSystem &system,
+                               const std::string         &directory,
+                               const MPI_Comm             communicator)
+  {
+    if (dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
+      dem::write_clump_state(system, directory + "/" + final_clump_state_file);
+  }
+
   namespace {
     /// A clump whose circumscribed sphere reaches across a periodic face of the box.
     struct ClumpAcrossFace
@@ -217,7 +232,13 @@ namespace riprap {
         "Scenes of particles only: measure the heap on the box floor in this many "
         "columns along x (CSV pile_height, pile_slope_deg: the flank between 20 % and "
         "80 % of the height, pile_porosity: sampled below the surface profile less "
-        "one clump radius); 0: off.");
+        "one clump radius, pile_length: from the toe of the fitted flank to the end of "
+        "the range it rises towards). Two-phase scenes with particles: the heap's "
+        "initial "
+        "envelope, below its surface profile in these columns at the start, and the "
+        "water and air in its pores (CSV pore_water, pore_air [m^3]: sums of alpha "
+        "(1 - s) and (1 - alpha) (1 - s) times the volume over the cells whose centre "
+        "lies in it, alpha the cell's water fraction, s its solid fraction). 0: off.");
     }
   }
 
@@ -254,8 +275,8 @@ namespace riprap {
         box_high[d] = mesh.box_upper[d];
       }
     const std::vector<dem::Wall> walls = walls_of_box(mesh);
-    system                             = std::make_unique<dem::ParticleSystem>(
-      dem::build_particle_system(parameters, walls, file, start_time, communicator));
+    system = std::make_unique<dem::ParticleSystem>(dem::build_particle_system(
+      parameters, walls, domain_of_box(mesh), file, start_time, communicator));
     check_clumps_clear_of_periodic_faces(mesh, *system, file);
 
     const double rayleigh = system->rayleigh_time_step();
@@ -273,7 +294,8 @@ namespace riprap {
                              "neighbour_builds",
                              "wall_per_step"};
     if (pile_bins > 0)
-      for (const std::string column : {"pile_height", "pile_slope_deg", "pile_porosity"})
+      for (const std::string column :
+           {"pile_height", "pile_slope_deg", "pile_porosity", "pile_length"})
         csv_columns.push_back(column);
     quantities.parse_parameters(file, csv_columns);
 
@@ -326,7 +348,7 @@ namespace riprap {
                                                         box_low[2],
                                                         box_low[1],
                                                         box_high[1]);
-        row.insert(row.end(), {pile.height, pile.slope, pile.porosity});
+        row.insert(row.end(), {pile.height, pile.slope, pile.porosity, pile.length});
       }
     series->add_row(row);
   }
@@ -452,6 +474,7 @@ namespace riprap {
           << steps * static_cast<double>(system->n_spheres()) / wall_clock.wall_time() /
                dealii::Utilities::MPI::n_mpi_processes(communicator)
           << " sphere-steps per core-second\n";
+    write_final_clump_state(*system, control.output_directory, communicator);
     if (stopped)
       {
         pcout << "  stopped (signal or 'interrupt after steps') at t = " << system->time()

@@ -242,6 +242,15 @@ namespace riprap {
                       "there is no boundary " + id);
         }
       force_scale = prm.get_double("force scale");
+      if (const unsigned int bins = prm.get_integer("pile profile bins"); bins > 0)
+        {
+          if (!particles || !two_phase)
+            file.fail("quantities of interest/pile profile bins",
+                      "a scene with a fluid measures a pile's pores only with particles "
+                      "and two phases");
+          pile_envelope = std::make_unique<PileEnvelope>(
+            *particles, mesh.box_lower[0], mesh.box_upper[0], bins, mesh.box_lower[2]);
+        }
 
       const std::string pairs_key = "quantities of interest/pressure differences";
       for (const auto &pair : split_list(prm.get("pressure differences"), ';'))
@@ -313,6 +322,9 @@ namespace riprap {
                                  "coarse_surface_cells",
                                  "particle_water"})
         csv_columns.emplace_back(column);
+    if (pile_envelope)
+      for (const char *column : {"pore_water", "pore_air"})
+        csv_columns.emplace_back(column);
     for (const auto id : force_boundaries)
       for (unsigned int d = 0; d < dim; ++d)
         csv_columns.push_back("force_" + std::to_string(id) + "_" +
@@ -356,6 +368,7 @@ namespace riprap {
     particles                   = std::make_unique<dem::ParticleSystem>(
       dem::build_particle_system(particle_parameters,
                                  walls_of_box(mesh),
+                                 domain_of_box(mesh),
                                  file,
                                  time_control.current_time(),
                                  communicator));
@@ -666,6 +679,16 @@ namespace riprap {
                     static_cast<double>(phase_diagnostics.coarse_surface_cells),
                     phase_diagnostics.particle_water});
       }
+    if (pile_envelope)
+      {
+        const auto pores = pile_envelope->pore_volumes<dim>(
+          triangulation,
+          [this](const auto &cell) {
+            return phase->fraction(cell);
+          },
+          coupling->cell_solid_fractions());
+        row.insert(row.end(), {pores.water, pores.air});
+      }
     for (const auto id : force_boundaries)
       {
         const Tensor<1, dim> force = flow->boundary_force(id);
@@ -817,6 +840,8 @@ namespace riprap {
     if (steady)
       pcout << "  steady state reached at t = " << time_control.current_time() << "\n";
     timer->print_wall_time_statistics(communicator);
+    if (particles)
+      write_final_clump_state(*particles, control.output_directory, communicator);
     if (stopped)
       {
         summary.write(outcome("stopped"), control.output_directory, communicator, true);

@@ -96,6 +96,9 @@ namespace riprap {
     /// The cell-averaged solid fraction, for output (kept until the next call).
     void add_output_fields(dealii::DataOut<dim> &data_out);
 
+    /// The cell-averaged solid fraction of each active cell (kept until the next call).
+    const dealii::Vector<float> &cell_solid_fractions();
+
     /// Whether the fluid inside the clumps takes the phase around them.
     bool takes_local_phase() const;
     using CellVisitor = std::function<void(
@@ -110,8 +113,13 @@ namespace riprap {
     std::vector<dealii::Point<dim>> centroids() const;
 
     /// CSV columns: for each of the first @p n_clumps clumps its position, velocity,
-    /// angular velocity and both forms of force and torque; then the cells near clumps
-    /// and the largest error of a clump's integrated volume.
+    /// angular velocity and both forms of force and torque; then the cells near clumps,
+    /// the largest error of a clump's integrated volume, the sub-sphere contacts, and
+    /// over all clumps: the mean magnitude of the fluid's force on a clump (the form
+    /// the DEM takes; Shen et al. 2022, Eq. 46) and the magnitude of the mean force,
+    /// the mean magnitude of a sub-sphere contact's force (Eq. 47) and of a clump's
+    /// summed contact force, the largest clump speed, and the number of clumps that
+    /// have moved more than their circumscribed radius from where they started.
     static std::vector<std::string> csv_columns(unsigned int n_clumps);
     /// The values of csv_columns(parameters.time_series_clumps, clamped).
     void add_csv_values(std::vector<double> &row) const;
@@ -143,5 +151,10 @@ namespace riprap {
     std::vector<double>          virtual_mass, virtual_moment, turning_coefficient;
     std::vector<Eigen::Vector3d> previous_velocity, previous_omega;
     double                       previous_dt = 0;
+    /// Where each clump's centroid was when the scene was set up.
+    std::vector<Eigen::Vector3d> initial_positions;
+
+    /// The form of the fluid's loads that the DEM takes (`force`).
+    const typename HydrodynamicLoads<dim>::Loads &acting_loads() const;
   };
 } // namespace riprap

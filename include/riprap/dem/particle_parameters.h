@@ -1,11 +1,13 @@
 #pragma once
 
 #include <riprap/core/parameter_file.h>
+#include <riprap/dem/clump_state_file.h>
 #include <riprap/dem/clump_template.h>
 #include <riprap/dem/material.h>
 #include <riprap/dem/particle_system.h>
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 
 #include <set>
 #include <string>
@@ -19,7 +21,8 @@ namespace riprap::dem {
     {
       lattice,
       random,
-      list
+      list,
+      file
     };
     std::string                  name;
     unsigned int                 template_index;
@@ -32,7 +35,12 @@ namespace riprap::dem {
     Eigen::Quaterniond           orientation; // without random orientation
     Eigen::Vector3d              velocity;
     std::vector<Eigen::Vector3d> positions; // list
-    Motion                       motion;
+    /// For method = file: the state file, its clumps and the index of each clump's
+    /// template.
+    std::string               state_file;
+    std::vector<ClumpRecord>  records;
+    std::vector<unsigned int> record_templates;
+    Motion                    motion;
     /// Prescribed motion: velocity and angular velocity as functions of t.
     std::string prescribed_velocity, prescribed_angular_velocity;
     std::string key_path; // for messages
@@ -65,14 +73,21 @@ namespace riprap::dem {
     unsigned int               cells_per_edge        = 256;
   };
 
+  /// How far a clump of a state file may reach into a wall, in sub-sphere radii (the
+  /// Hertzian overlaps of a pile at rest are about a hundredth).
+  constexpr double wall_overlap_tolerance = 0.05;
+
   /**
    * The particle system a scene describes at @p start_time: mass properties computed
    * (deterministic or Monte Carlo, as chosen), walls added, clumps inserted. Throws
-   * InputError when an insertion cannot place its clumps.
+   * InputError when an insertion cannot place its clumps, and when a clump of a state
+   * file has its centroid outside @p domain or reaches into a wall by more than
+   * `wall_overlap_tolerance` of a sub-sphere's radius.
    */
-  ParticleSystem build_particle_system(const ParticleParameters &parameters,
-                                       const std::vector<Wall>  &walls,
-                                       const ParameterFile      &file,
-                                       double                    start_time,
-                                       MPI_Comm                  communicator);
+  ParticleSystem build_particle_system(const ParticleParameters  &parameters,
+                                       const std::vector<Wall>   &walls,
+                                       const Eigen::AlignedBox3d &domain,
+                                       const ParameterFile       &file,
+                                       double                     start_time,
+                                       MPI_Comm                   communicator);
 } // namespace riprap::dem

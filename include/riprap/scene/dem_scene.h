@@ -74,6 +74,18 @@ namespace riprap {
   /// The DEM's walls of a box domain: every face that is neither open nor periodic.
   std::vector<dem::Wall> walls_of_box(const MeshParameters &mesh);
 
+  /// The box domain itself, where the clumps of a state file must have their centroids.
+  Eigen::AlignedBox3d domain_of_box(const MeshParameters &mesh);
+
+  /// The name of the clump state file a scene of particles writes at its end (and when
+  /// stopped), in its output directory: what `insertion method = file` reads.
+  constexpr const char *final_clump_state_file = "clump_state.csv";
+
+  /// Write the clumps' state to @p directory / final_clump_state_file (rank 0).
+  void write_final_clump_state(const dem::ParticleSystem &system,
+                               const std::string         &directory,
+                               MPI_Comm                   communicator);
+
   /// Clumps may lie and move beside the periodic faces of the box (a bed in a laterally
   /// periodic cell) but not across them: neither the contacts nor the solid fraction
   /// wrap around. At the start: fails naming the face's key when a clump's

@@ -13,6 +13,7 @@
 #include <riprap/io/point_output.h>
 #include <riprap/mesh/adaptive_refinement.h>
 #include <riprap/mesh/mesh_parameters.h>
+#include <riprap/scene/pile_envelope.h>
 #include <riprap/scene/quantities_of_interest.h>
 #include <riprap/scene/run_control.h>
 #include <riprap/scene/run_summary.h>
@@ -105,9 +106,11 @@ namespace riprap {
     double                                       dem_step = 0;
     std::unique_ptr<dem::ParticleSystem>   particles; ///< scenes with particles only
     std::unique_ptr<ResolvedCoupling<dim>> coupling;
-    std::unique_ptr<PointOutput>           clump_output, sphere_output;
-    std::unique_ptr<FieldOutput<dim>>      field_output;
-    std::unique_ptr<CsvSeries>             series;
+    /// The pile's initial envelope (`pile profile bins`), for its pores' phases.
+    std::unique_ptr<PileEnvelope>     pile_envelope;
+    std::unique_ptr<PointOutput>      clump_output, sphere_output;
+    std::unique_ptr<FieldOutput<dim>> field_output;
+    std::unique_ptr<CsvSeries>        series;
 
     RunControl                              control;
     typename FieldOutput<dim>::Format       output_format = FieldOutput<dim>::Format::vtu;
