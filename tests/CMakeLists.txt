@@ -211,6 +211,13 @@ riprap_settling_test(table1_case6_wide_12 table1_case6.prm "mean clump_0_velocit
   "refinement/indicators = particle surface, particle wake"
 )
 
+# Clumps in a two-phase surge: 1 rank against 2, and stopped and resumed.
+add_test(NAME coupling/wave_on_rocks_agreement
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/coupling/check_wave_on_rocks.sh $<TARGET_FILE:riprap>
+          ${CMAKE_CURRENT_SOURCE_DIR}/scenes/wave_on_rocks.prm)
+set_tests_properties(coupling/wave_on_rocks_agreement PROPERTIES LABELS quick
+  ENVIRONMENT "${RIPRAP_TEST_ENV}" TIMEOUT ${TEST_TIME_LIMIT})
+
 # A scene of particles starts from another's final clump state where that one ended.
 add_test(NAME io/clump_state_file
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/io/check_clump_state.sh $<TARGET_FILE:riprap>

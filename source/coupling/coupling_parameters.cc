@@ -101,7 +101,17 @@ namespace riprap {
                       "..._exchange_force_, ..._stress_force_, ..._exchange_torque_, "
                       "..._stress_torque_, ..._contact_force_: the DEM's contact "
                       "force at the end of the step); the column contacts counts the "
-                      "touching sub-sphere pairs, clump-clump and clump-wall.");
+                      "touching sub-sphere pairs, clump-clump and clump-wall. Every "
+                      "scene with particles in a fluid also has, over all clumps: "
+                      "mean_fluid_force (the mean magnitude of the fluid's force on a "
+                      "clump, in the form 'force' gives the DEM; Shen et al. 2022, Eq. "
+                      "46) and norm_of_mean_fluid_force (the magnitude of the mean), "
+                      "mean_contact_force (the mean magnitude per sub-sphere contact, "
+                      "Eq. 47), mean_clump_contact_force (the mean magnitude of a "
+                      "clump's summed contact force: its weight less buoyancy at "
+                      "rest), max_clump_speed, moved_clumps (the clumps farther than "
+                      "their circumscribed radius from their start) and dem_substeps "
+                      "(DEM steps in the last fluid step).");
   }
 
   void CouplingParameters::parse_parameters(const ParameterFile &file)

@@ -237,7 +237,8 @@ namespace riprap {
                                "mean_contact_force",
                                "mean_clump_contact_force",
                                "max_clump_speed",
-                               "moved_clumps"})
+                               "moved_clumps",
+                               "dem_substeps"})
       columns.emplace_back(column);
     return columns;
   }
@@ -290,7 +291,8 @@ namespace riprap {
                 contacts.mean_force,
                 contacts.mean_clump_force,
                 fastest,
-                static_cast<double>(moved)});
+                static_cast<double>(moved),
+                static_cast<double>(previous_dt > 0 ? substeps(previous_dt) : 0)});
   }
 
   template <int dim>

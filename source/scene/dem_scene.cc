@@ -110,6 +110,21 @@ namespace riprap {
         "; contacts and the solid fraction do not wrap around");
   }
 
+  void stop_when_a_clump_leaves(const MeshParameters      &mesh,
+                                const dem::ParticleSystem &system,
+                                const double               time)
+  {
+    const Eigen::AlignedBox3d domain = domain_of_box(mesh);
+    const auto               &clumps = system.clumps();
+    for (unsigned int k = 0; k < clumps.size(); ++k)
+      if (!domain.contains(clumps[k].position))
+        throw std::runtime_error(
+          "at t = " + format_number(time) + " clump " + std::to_string(k) +
+          " left the domain (its centroid at " + format_number(clumps[k].position[0]) +
+          ", " + format_number(clumps[k].position[1]) + ", " +
+          format_number(clumps[k].position[2]) + ")");
+  }
+
   double dem_time_step(const dem::ParticleParameters &parameters,
                        const dem::ParticleSystem     &system,
                        const ParameterFile           &file)
@@ -438,6 +453,7 @@ namespace riprap {
       {
         system->step(std::min(dt, end_time - system->time()));
         stop_at_periodic_faces(mesh, *system, system->time());
+        stop_when_a_clump_leaves(mesh, *system, system->time());
         ++steps;
         ++since_row;
         ++steps_this_run;

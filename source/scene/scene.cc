@@ -799,6 +799,7 @@ namespace riprap {
           {
             coupling->move_particles(dt);
             stop_at_periodic_faces(mesh, *particles, time_control.current_time() + dt);
+            stop_when_a_clump_leaves(mesh, *particles, time_control.current_time() + dt);
           }
         if (phase && coupling && coupling->takes_local_phase())
           give_clumps_local_phase();

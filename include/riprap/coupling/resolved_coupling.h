@@ -118,8 +118,9 @@ namespace riprap {
     /// over all clumps: the mean magnitude of the fluid's force on a clump (the form
     /// the DEM takes; Shen et al. 2022, Eq. 46) and the magnitude of the mean force,
     /// the mean magnitude of a sub-sphere contact's force (Eq. 47) and of a clump's
-    /// summed contact force, the largest clump speed, and the number of clumps that
-    /// have moved more than their circumscribed radius from where they started.
+    /// summed contact force, the largest clump speed, the number of clumps that have
+    /// moved more than their circumscribed radius from where they started, and the
+    /// DEM steps of the last fluid step.
     static std::vector<std::string> csv_columns(unsigned int n_clumps);
     /// The values of csv_columns(parameters.time_series_clumps, clamped).
     void add_csv_values(std::vector<double> &row) const;

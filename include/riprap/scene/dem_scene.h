@@ -99,6 +99,12 @@ namespace riprap {
                               const dem::ParticleSystem &system,
                               double                     time);
 
+  /// During a run: stops it (std::runtime_error) once a clump's centroid leaves the box
+  /// (through an open face, or through a wall after a blow-up), naming the clump.
+  void stop_when_a_clump_leaves(const MeshParameters      &mesh,
+                                const dem::ParticleSystem &system,
+                                double                     time);
+
   /// The DEM step a scene asks for (its own or a fraction of the Rayleigh step);
   /// fails when it exceeds `max rayleigh fraction` of the Rayleigh step.
   double dem_time_step(const dem::ParticleParameters &parameters,
