@@ -4,6 +4,7 @@
 #include <riprap/dem/particle_parameters.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -37,6 +38,10 @@ namespace riprap::dem {
         }
       if (v.size() != 3)
         file.fail(key_path, "expected three numbers 'x, y, z'");
+      if (!std::all_of(v.begin(), v.end(), [](const double x) {
+            return std::isfinite(x);
+          }))
+        file.fail(key_path, "expected three finite numbers 'x, y, z'");
       return Eigen::Vector3d(v[0], v[1], v[2]);
     }
 
@@ -55,7 +60,9 @@ namespace riprap::dem {
         {
           file.fail(key_path, expected);
         }
-      if (v.size() != 4)
+      if (v.size() != 4 || !std::all_of(v.begin(), v.end(), [](const double x) {
+            return std::isfinite(x);
+          }))
         file.fail(key_path, expected);
       const Eigen::Vector3d axis(v[1], v[2], v[3]);
       if (axis.norm() == 0)
