@@ -345,11 +345,12 @@ namespace riprap {
 
   template <int dim>
   void SolidFraction<dim>::integrate(std::vector<double> &volumes,
-                                     std::vector<double> &areas) const
+                                     std::vector<double> &areas)
   {
     const unsigned int n = clump_position.size();
     volumes.assign(n, 0.0);
     areas.assign(n, 0.0);
+    near_cell_average.assign(near_cells.size(), 0.0);
     const dealii::FE_Nothing<dim> nothing;
     dealii::FEValues<dim>         geometry(mapping,
                                    nothing,
@@ -357,19 +358,27 @@ namespace riprap {
                                    dealii::update_quadrature_points |
                                      dealii::update_JxW_values);
     Eigen::Vector3d               normal;
+    std::vector<double>           total(quadrature.size());
     for (unsigned int slot = 0; slot < near_cells.size(); ++slot)
       {
         const auto &cell = near_cells[slot];
         geometry.reinit(cell);
         const double eps = cell_epsilon(cell);
+        std::fill(total.begin(), total.end(), 0.0);
         for (const unsigned int k : clumps_of_near_cell[slot])
           for (unsigned int q = 0; q < quadrature.size(); ++q)
             {
               const double s =
                 -distance(k, to_eigen(geometry.quadrature_point(q)), normal);
-              volumes[k] += smoothed_heaviside(s, eps) * geometry.JxW(q);
+              const double fraction = smoothed_heaviside(s, eps);
+              volumes[k] += fraction * geometry.JxW(q);
               areas[k] += smoothed_delta(s, eps) * geometry.JxW(q);
+              total[q] += fraction;
             }
+        double solid = 0;
+        for (unsigned int q = 0; q < quadrature.size(); ++q)
+          solid += std::min(total[q], 1.0) * geometry.JxW(q);
+        near_cell_average[slot] = solid / cell->measure();
       }
     const MPI_Comm communicator = triangulation.get_communicator();
     dealii::Utilities::MPI::sum(volumes, communicator, volumes);
@@ -457,27 +466,8 @@ namespace riprap {
   void SolidFraction<dim>::cell_averages(dealii::Vector<float> &averages) const
   {
     averages.reinit(triangulation.n_active_cells());
-    const dealii::FE_Nothing<dim>   nothing;
-    dealii::FEValues<dim>           geometry(mapping,
-                                   nothing,
-                                   quadrature,
-                                   dealii::update_quadrature_points |
-                                     dealii::update_JxW_values);
-    std::vector<std::vector<Share>> shares;
-    for (const auto &cell : near_cells)
-      {
-        geometry.reinit(cell);
-        evaluate(cell, geometry.get_quadrature_points(), shares);
-        double sum = 0;
-        for (unsigned int q = 0; q < quadrature.size(); ++q)
-          {
-            double fraction = 0;
-            for (const auto &share : shares[q])
-              fraction += share.fraction;
-            sum += std::min(fraction, 1.0) * geometry.JxW(q);
-          }
-        averages[cell->active_cell_index()] = sum / cell->measure();
-      }
+    for (unsigned int slot = 0; slot < near_cells.size(); ++slot)
+      averages[near_cells[slot]->active_cell_index()] = near_cell_average[slot];
   }
 
   template <int dim>

@@ -131,7 +131,8 @@ namespace riprap {
                    double                 lookahead,
                    dealii::Vector<float> &band) const;
 
-    /// The cell averages of the total solid fraction (capped at 1), per active cell.
+    /// The cell averages of the total solid fraction (capped at 1), per active cell, as
+    /// the last update() integrated them.
     void cell_averages(dealii::Vector<float> &averages) const;
 
     /// A cell of this rank at a clump: its centre inside the clump or within a number
@@ -158,8 +159,9 @@ namespace riprap {
     /// The cells of this rank whose boxes meet the box from @p low to @p high.
     std::vector<std::pair<dealii::BoundingBox<dim>, CellIterator>> cells_in_box(
       const dealii::Point<dim> &low, const dealii::Point<dim> &high) const;
-    /// The integrals of alpha_s and |grad alpha_s| of each clump at the offsets.
-    void integrate(std::vector<double> &volumes, std::vector<double> &areas) const;
+    /// The integrals of alpha_s and |grad alpha_s| of each clump at the offsets, and
+    /// the near cells' averages of the total solid fraction (capped at 1).
+    void integrate(std::vector<double> &volumes, std::vector<double> &areas);
 
     const dealii::parallel::distributed::Triangulation<dim> &triangulation;
     const dealii::Mapping<dim>                              &mapping;
@@ -187,5 +189,7 @@ namespace riprap {
     std::vector<CellIterator>              near_cells;
     std::vector<std::vector<unsigned int>> clumps_of_near_cell;
     std::vector<int>                       slot_of_cell; // by active cell index, -1: none
+    /// By slot: the cell's average solid fraction, from the last integrate().
+    std::vector<double> near_cell_average;
   };
 } // namespace riprap
