@@ -123,6 +123,17 @@ namespace riprap {
   }
 
   template <int dim>
+  double SolidFraction<dim>::nearest_to_box(const unsigned int              clump,
+                                            const dealii::BoundingBox<dim> &box) const
+  {
+    double nearest = std::numeric_limits<double>::max();
+    for (unsigned int s = first_sphere[clump]; s < first_sphere[clump + 1]; ++s)
+      nearest =
+        std::min(nearest, distance_to_box(sphere_centre[s], box) - sphere_radius[s]);
+    return nearest - offset[clump];
+  }
+
+  template <int dim>
   void SolidFraction<dim>::update(const dem::ParticleSystem &particles)
   {
     const auto        &clumps = particles.clumps();
@@ -365,16 +376,18 @@ namespace riprap {
         geometry.reinit(cell);
         const double eps = cell_epsilon(cell);
         std::fill(total.begin(), total.end(), 0.0);
+        const dealii::BoundingBox<dim> box = cell->bounding_box();
         for (const unsigned int k : clumps_of_near_cell[slot])
-          for (unsigned int q = 0; q < quadrature.size(); ++q)
-            {
-              const double s =
-                -distance(k, to_eigen(geometry.quadrature_point(q)), normal);
-              const double fraction = smoothed_heaviside(s, eps);
-              volumes[k] += fraction * geometry.JxW(q);
-              areas[k] += smoothed_delta(s, eps) * geometry.JxW(q);
-              total[q] += fraction;
-            }
+          if (nearest_to_box(k, box) < eps) // else H and its gradient vanish in the cell
+            for (unsigned int q = 0; q < quadrature.size(); ++q)
+              {
+                const double s =
+                  -distance(k, to_eigen(geometry.quadrature_point(q)), normal);
+                const double fraction = smoothed_heaviside(s, eps);
+                volumes[k] += fraction * geometry.JxW(q);
+                areas[k] += smoothed_delta(s, eps) * geometry.JxW(q);
+                total[q] += fraction;
+              }
         double solid = 0;
         for (unsigned int q = 0; q < quadrature.size(); ++q)
           solid += std::min(total[q], 1.0) * geometry.JxW(q);
@@ -413,21 +426,25 @@ namespace riprap {
     const double    eps            = cell_epsilon(cell);
     const double    traction_shift = traction ? traction_offset * eps : 0.0;
     Eigen::Vector3d normal;
+    // The points lie in the cell: a clump farther than the layers reach from its box
+    // gives none of them a share.
+    const dealii::BoundingBox<dim> box = cell->bounding_box();
     for (const unsigned int k :
          clumps_of_near_cell[slot_of_cell[cell->active_cell_index()]])
-      for (unsigned int q = 0; q < points.size(); ++q)
-        {
-          const double s = -distance(k, to_eigen(points[q]), normal);
-          if (s + traction_shift <= -eps)
-            continue;
-          const dealii::Tensor<1, dim> n = to_tensor<dim>(normal);
-          shares[q].push_back({k,
-                               smoothed_heaviside(s, eps),
-                               -smoothed_delta(s, eps) * n,
-                               smoothed_heaviside(s - mask_offset * eps, eps),
-                               traction ? -smoothed_delta(s + traction_shift, eps) * n
-                                        : dealii::Tensor<1, dim>()});
-        }
+      if (nearest_to_box(k, box) < eps + traction_shift)
+        for (unsigned int q = 0; q < points.size(); ++q)
+          {
+            const double s = -distance(k, to_eigen(points[q]), normal);
+            if (s + traction_shift <= -eps)
+              continue;
+            const dealii::Tensor<1, dim> n = to_tensor<dim>(normal);
+            shares[q].push_back({k,
+                                 smoothed_heaviside(s, eps),
+                                 -smoothed_delta(s, eps) * n,
+                                 smoothed_heaviside(s - mask_offset * eps, eps),
+                                 traction ? -smoothed_delta(s + traction_shift, eps) * n
+                                          : dealii::Tensor<1, dim>()});
+          }
   }
 
   template <int dim>

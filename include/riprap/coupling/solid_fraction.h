@@ -145,6 +145,9 @@ namespace riprap {
     void visit_cells_around(double cells, const CellVisitor &visit) const;
 
   private:
+    /// A lower bound of the signed distance to @p clump's surface over @p box: its
+    /// sub-spheres' nearest approach to the box, less their radii and the offset.
+    double nearest_to_box(unsigned int clump, const dealii::BoundingBox<dim> &box) const;
     /// The signed distance to @p clump's surface and its gradient at @p x.
     double distance(unsigned int           clump,
                     const Eigen::Vector3d &x,
