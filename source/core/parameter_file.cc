@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -234,6 +236,20 @@ namespace riprap {
     return override_texts;
   }
 
+  std::string ParameterFile::file_beside(const std::string &key_path,
+                                         const std::string &value,
+                                         const std::string &what) const
+  {
+    if (value.empty())
+      fail(key_path, "no " + what + " given");
+    std::filesystem::path path = value;
+    if (path.is_relative())
+      path = std::filesystem::path(file_name()).parent_path() / path;
+    if (!std::filesystem::is_regular_file(path))
+      fail(key_path, "the " + what + " " + path.string() + " does not exist");
+    return path.string();
+  }
+
   void ParameterFile::fail(const std::string &key_path, const std::string &message) const
   {
     if (std::find(override_keys.begin(), override_keys.end(), key_path) !=
@@ -314,7 +330,8 @@ namespace riprap {
           {
             throw std::invalid_argument("'" + piece + "' is not a number");
           }
-        if (used != piece.size())
+        // nan and inf parse, but no input means them.
+        if (used != piece.size() || !std::isfinite(value))
           throw std::invalid_argument("'" + piece + "' is not a number");
         numbers.push_back(value);
       }

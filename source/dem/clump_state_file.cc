@@ -1,11 +1,10 @@
 #include <riprap/core/input_error.h>
+#include <riprap/core/parameter_file.h>
 #include <riprap/dem/clump_state_file.h>
 
-#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 
 namespace riprap::dem {
@@ -57,44 +56,28 @@ namespace riprap::dem {
     while (std::getline(in, line))
       {
         ++number;
-        line = line.substr(0, line.find('#'));
-        if (!line.empty() && line.back() == '\r')
-          line.pop_back();
-        if (line.find_first_not_of(" \t") == std::string::npos ||
-            line == clump_state_header)
+        line = trim(line.substr(0, line.find('#')));
+        if (line.empty() || line == clump_state_header)
           continue;
-        std::vector<std::string> fields;
-        std::istringstream       words(line);
-        for (std::string field; std::getline(words, field, ',');)
-          fields.push_back(field);
+        const std::vector<std::string> fields = split_list(line, ',');
         if (fields.size() != 14)
           throw InputError(file_name,
                            number,
                            "",
                            "expected 14 fields '" + std::string(clump_state_header) +
                              "', found " + std::to_string(fields.size()));
-        double values[13];
-        for (unsigned int k = 0; k < 13; ++k)
+        std::vector<double> values;
+        try
           {
-            const std::string &word = fields[k + 1];
-            std::size_t        used = 0;
-            try
-              {
-                values[k] = std::stod(word, &used);
-              }
-            catch (const std::exception &)
-              {
-                used = 0;
-              }
-            if (used == 0 || word.find_first_not_of(" \t", used) != std::string::npos ||
-                !std::isfinite(values[k]))
-              throw InputError(file_name, number, "", "'" + word + "' is not a number");
+            values = parse_numbers(line.substr(line.find(',') + 1));
+          }
+        catch (const std::invalid_argument &error)
+          {
+            throw InputError(file_name, number, "", error.what());
           }
         ClumpRecord record;
         record.template_name = fields[0];
-        record.template_name.erase(0, record.template_name.find_first_not_of(" \t"));
-        record.template_name.erase(record.template_name.find_last_not_of(" \t") + 1);
-        record.centroid = Eigen::Vector3d(values[0], values[1], values[2]);
+        record.centroid      = Eigen::Vector3d(values[0], values[1], values[2]);
         record.orientation =
           Eigen::Quaterniond(values[3], values[4], values[5], values[6]);
         if (!(record.orientation.norm() > 1e-6))

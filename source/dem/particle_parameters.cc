@@ -4,8 +4,6 @@
 #include <riprap/dem/particle_parameters.h>
 
 #include <algorithm>
-#include <cmath>
-#include <filesystem>
 #include <map>
 #include <memory>
 #include <random>
@@ -34,13 +32,9 @@ namespace riprap::dem {
         }
       catch (const std::exception &)
         {
-          file.fail(key_path, "expected three numbers 'x, y, z'");
+          file.fail(key_path, "expected three finite numbers 'x, y, z'");
         }
       if (v.size() != 3)
-        file.fail(key_path, "expected three numbers 'x, y, z'");
-      if (!std::all_of(v.begin(), v.end(), [](const double x) {
-            return std::isfinite(x);
-          }))
         file.fail(key_path, "expected three finite numbers 'x, y, z'");
       return Eigen::Vector3d(v[0], v[1], v[2]);
     }
@@ -60,9 +54,7 @@ namespace riprap::dem {
         {
           file.fail(key_path, expected);
         }
-      if (v.size() != 4 || !std::all_of(v.begin(), v.end(), [](const double x) {
-            return std::isfinite(x);
-          }))
+      if (v.size() != 4)
         file.fail(key_path, expected);
       const Eigen::Vector3d axis(v[1], v[2], v[3]);
       if (axis.norm() == 0)
@@ -406,14 +398,8 @@ namespace riprap::dem {
           }
         else
           {
-            std::filesystem::path clump_file = prm.get("file");
-            if (clump_file.is_relative())
-              clump_file =
-                std::filesystem::path(file.file_name()).parent_path() / clump_file;
-            if (!std::filesystem::exists(clump_file))
-              file.fail(path + "/file",
-                        "cannot find the clump file " + clump_file.string());
-            t.spheres = read_clump_file(clump_file.string());
+            t.spheres = read_clump_file(
+              file.file_beside(path + "/file", prm.get("file"), "clump file"));
           }
         template_index[name] = templates.size();
         templates.push_back(t);
@@ -433,17 +419,9 @@ namespace riprap::dem {
                                                         : Insertion::Method::file;
         if (insertion.method == Insertion::Method::file)
           {
-            std::filesystem::path state_file = prm.get("file");
-            if (state_file.empty())
-              file.fail(path + "/file", "method = file needs a clump state file");
-            if (state_file.is_relative())
-              state_file =
-                std::filesystem::path(file.file_name()).parent_path() / state_file;
-            if (!std::filesystem::is_regular_file(state_file))
-              file.fail(path + "/file",
-                        "cannot find the clump state file " + state_file.string());
-            insertion.state_file = state_file.string();
-            insertion.records    = read_clump_state(insertion.state_file);
+            insertion.state_file =
+              file.file_beside(path + "/file", prm.get("file"), "clump state file");
+            insertion.records = read_clump_state(insertion.state_file);
             for (const auto &record : insertion.records)
               {
                 const auto named = template_index.find(record.template_name);

@@ -1,8 +1,6 @@
 #include <riprap/core/function_input.h>
 #include <riprap/mesh/mesh_parameters.h>
 
-#include <filesystem>
-
 namespace riprap {
   namespace {
     const std::string boundary_prefix = "mesh/boundary ";
@@ -146,14 +144,7 @@ namespace riprap {
 
     if (type == Type::gmsh)
       {
-        std::filesystem::path path = prm.get("file");
-        if (path.empty())
-          file.fail("mesh/file", "a gmsh mesh needs a file");
-        if (path.is_relative())
-          path = std::filesystem::path(file.file_name()).parent_path() / path;
-        if (!std::filesystem::exists(path))
-          file.fail("mesh/file", "the mesh file " + path.string() + " does not exist");
-        file_name = path.string();
+        file_name = file.file_beside("mesh/file", prm.get("file"), "mesh file");
       }
 
     initial_refinement = prm.get_integer("initial refinement");

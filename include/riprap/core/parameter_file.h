@@ -60,6 +60,15 @@ namespace riprap {
     /// The overrides as given, "path/key = value".
     const std::vector<std::string> &overrides() const;
 
+    /**
+     * The file that @p key_path names, its @p value relative to this file's folder
+     * unless absolute; fails naming the key when the value is empty or no such file
+     * exists. @p what names the kind of file in the message ("mesh file").
+     */
+    std::string file_beside(const std::string &key_path,
+                            const std::string &value,
+                            const std::string &what) const;
+
     /// Throw an InputError about @p key_path (a full path).
     [[noreturn]] void fail(const std::string &key_path, const std::string &message) const;
 
@@ -114,6 +123,7 @@ namespace riprap {
   /// A number as a user would write it (shortest form, no trailing zeros).
   std::string format_number(double value);
 
-  /// Parse a list of numbers, "0, 0.5, 1"; std::nullopt-like failure via exception.
+  /// Parse a list of finite numbers, "0, 0.5, 1"; std::invalid_argument naming the
+  /// first piece that is not one.
   std::vector<double> parse_numbers(const std::string &text);
 } // namespace riprap

@@ -74,7 +74,7 @@ namespace riprap::dem {
   };
 
   /// How far a clump of a state file may reach into a wall, in sub-sphere radii (the
-  /// Hertzian overlaps of a pile at rest are about a hundredth).
+  /// formed rock pile at rest reaches 0.02 at most).
   constexpr double wall_overlap_tolerance = 0.05;
 
   /**
