@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace riprap {
@@ -34,6 +35,14 @@ namespace riprap {
       "Target CFL number dt |u| k / h of an adaptive run (h: shortest cell edge, "
       "k: velocity degree, so h / k is the node spacing).");
     prm.declare_entry(
+      "max cfl in the light fluid",
+      "0",
+      Double(0),
+      "Target CFL number in cells where a two-phase flow's density stays below a tenth "
+      "of the way from the light fluid's to the heavy one's (the air); 0: 'max cfl'. The "
+      "convection is implicit, so this bounds the air's time error, not stability; the "
+      "phase transport substeps on its own. At least 'max cfl'.");
+    prm.declare_entry(
       "max step growth",
       "1.2",
       Double(1, 2.4),
@@ -51,13 +60,19 @@ namespace riprap {
     min_step     = prm.get_double("min time step");
     max_step     = prm.get_double("max time step");
     target_cfl   = prm.get_double("max cfl");
-    max_growth   = prm.get_double("max step growth");
+    light_cfl    = prm.get_double("max cfl in the light fluid");
+    if (light_cfl == 0)
+      light_cfl = target_cfl;
+    max_growth = prm.get_double("max step growth");
     if (end_time <= start_time)
       file.fail("simulation/end time",
                 "the end time " + format_number(end_time) +
                   " must be later than the start time " + format_number(start_time));
     if (fixed_step == 0 && target_cfl <= 0)
       file.fail("simulation/max cfl", "an adaptive time step needs a positive max cfl");
+    if (light_cfl < target_cfl)
+      file.fail("simulation/max cfl in the light fluid",
+                "must be 0 or at least 'max cfl' (" + format_number(target_cfl) + ")");
     if (fixed_step == 0 && (min_step <= 0 || min_step > max_step))
       file.fail("simulation/min time step", "needs 0 < min time step <= max time step");
     if (fixed_step == 0 && initial_step <= 0)
@@ -66,13 +81,20 @@ namespace riprap {
     steps = 0;
   }
 
-  double TimeControl::next_step(const double cfl_rate, const double other_limit) const
+  double TimeControl::next_step(const double cfl_rate,
+                                const double other_limit,
+                                const double dense_cfl_rate) const
   {
     double dt = fixed_step;
     if (dt == 0)
       {
+        const double dense_rate = dense_cfl_rate < 0 ? cfl_rate : dense_cfl_rate;
         const double cfl_limit =
-          (steps == 0 || cfl_rate <= 0) ? initial_step : target_cfl / cfl_rate;
+          (steps == 0 || cfl_rate <= 0)
+            ? initial_step
+            : std::min(light_cfl / cfl_rate,
+                       dense_rate > 0 ? target_cfl / dense_rate
+                                      : std::numeric_limits<double>::max());
         const double limit = std::min(cfl_limit, other_limit);
         if (limit < min_step)
           {

@@ -92,13 +92,26 @@ namespace riprap {
   double SolidFraction<dim>::edge_at_level(const CellIterator &cell,
                                            const unsigned int  level) const
   {
-    return cell->minimum_vertex_distance() /
-           std::pow(2.0, std::max(0, static_cast<int>(level) - cell->level()));
+    const unsigned int index = cell->active_cell_index();
+    const double       edge =
+      index < owned_cell_shortest_edge.size() && owned_cell_shortest_edge[index] > 0
+              ? owned_cell_shortest_edge[index]
+              : cell->minimum_vertex_distance();
+    return edge / std::pow(2.0, std::max(0, static_cast<int>(level) - cell->level()));
+  }
+
+  template <int dim>
+  double SolidFraction<dim>::largest_edge_at_level(const unsigned int level) const
+  {
+    return largest_coarse_edge / std::pow(2.0, level);
   }
 
   template <int dim>
   double SolidFraction<dim>::cell_edge(const CellIterator &cell) const
   {
+    const unsigned int index = cell->active_cell_index();
+    if (index < owned_cell_edge.size() && owned_cell_edge[index] > 0)
+      return owned_cell_edge[index];
     return std::pow(cell->measure(), 1.0 / dim);
   }
 
@@ -106,6 +119,14 @@ namespace riprap {
   double SolidFraction<dim>::distance(const unsigned int     clump,
                                       const Eigen::Vector3d &x,
                                       Eigen::Vector3d       &normal) const
+  {
+    return distance_to_spheres(clump, x, normal) - offset[clump];
+  }
+
+  template <int dim>
+  double SolidFraction<dim>::distance_to_spheres(const unsigned int     clump,
+                                                 const Eigen::Vector3d &x,
+                                                 Eigen::Vector3d       &normal) const
   {
     double nearest = std::numeric_limits<double>::max();
     for (unsigned int s = first_sphere[clump]; s < first_sphere[clump + 1]; ++s)
@@ -119,18 +140,18 @@ namespace riprap {
             normal  = length > 0 ? Eigen::Vector3d(r / length) : Eigen::Vector3d::Zero();
           }
       }
-    return nearest - offset[clump];
+    return nearest;
   }
 
   template <int dim>
-  double SolidFraction<dim>::nearest_to_box(const unsigned int              clump,
-                                            const dealii::BoundingBox<dim> &box) const
+  double SolidFraction<dim>::box_distance_to_spheres(
+    const unsigned int clump, const dealii::BoundingBox<dim> &box) const
   {
     double nearest = std::numeric_limits<double>::max();
     for (unsigned int s = first_sphere[clump]; s < first_sphere[clump + 1]; ++s)
       nearest =
         std::min(nearest, distance_to_box(sphere_centre[s], box) - sphere_radius[s]);
-    return nearest - offset[clump];
+    return nearest;
   }
 
   template <int dim>
@@ -163,11 +184,27 @@ namespace riprap {
 
     if (mesh_changed)
       {
-        slot_of_cell.assign(triangulation.n_active_cells(), -1);
-        largest_edge = 0;
+        const unsigned int n_cells = triangulation.n_active_cells();
+        slot_of_cell.assign(n_cells, -1);
+        owned_cell_measure.assign(n_cells, 0.0);
+        owned_cell_edge.assign(n_cells, 0.0);
+        owned_cell_centre.assign(n_cells, dealii::Point<dim>());
+        owned_cell_shortest_edge.assign(n_cells, 0.0);
+        largest_edge        = 0;
+        largest_coarse_edge = 0;
         for (const auto &cell : triangulation.active_cell_iterators())
           if (cell->is_locally_owned())
-            largest_edge = std::max(largest_edge, cell_edge(cell));
+            {
+              const unsigned int index  = cell->active_cell_index();
+              owned_cell_measure[index] = cell->measure();
+              owned_cell_edge[index]    = std::pow(owned_cell_measure[index], 1.0 / dim);
+              owned_cell_centre[index]  = cell->center();
+              owned_cell_shortest_edge[index] = cell->minimum_vertex_distance();
+              largest_edge = std::max(largest_edge, owned_cell_edge[index]);
+              largest_coarse_edge =
+                std::max(largest_coarse_edge,
+                         owned_cell_shortest_edge[index] * std::pow(2.0, cell->level()));
+            }
         largest_edge =
           dealii::Utilities::MPI::max(largest_edge, triangulation.get_communicator());
         mesh_changed = false;
@@ -207,6 +244,20 @@ namespace riprap {
             clumps_of_near_cell[slot].push_back(k);
           }
       }
+
+    first_pair_of_slot.assign(near_cells.size() + 1, 0);
+    for (unsigned int slot = 0; slot < near_cells.size(); ++slot)
+      first_pair_of_slot[slot + 1] =
+        first_pair_of_slot[slot] + clumps_of_near_cell[slot].size();
+    pair_distance_start.assign(first_pair_of_slot.back(), -1);
+    box_distance_of_pair.assign(first_pair_of_slot.back(),
+                                std::numeric_limits<double>::quiet_NaN());
+    sphere_distances.clear();
+    sphere_normals.clear();
+    slot_first_point.assign(near_cells.size(), dealii::Point<dim>());
+    share_cache_start.assign(near_cells.size(), -1);
+    share_range_end.clear();
+    cached_shares.clear();
 
     std::vector<double> areas;
     integrate(integrated, areas);
@@ -292,10 +343,14 @@ namespace riprap {
         const double travel = lookahead * (clump_velocity[k].norm() +
                                            clump_omega[k].norm() * bounding_radius[k]);
         const double reach  = bounding_radius[k] + std::abs(offset[k]) + travel;
-        for (const auto &[box, cell] : cells_around(k, reach + cells * largest_edge))
+        for (const auto &[box, cell] :
+             cells_around(k, reach + cells * largest_edge_at_level(level)))
           {
             const double width =
               cells * edge_at_level(cell, level) + travel + std::abs(offset[k]);
+            // Every sub-sphere lies in the circumscribed sphere.
+            if (distance_to_box(clump_position[k], box) - bounding_radius[k] > width)
+              continue;
             bool near = false, inside = false;
             for (unsigned int s = first_sphere[k]; s < first_sphere[k + 1]; ++s)
               {
@@ -330,7 +385,7 @@ namespace riprap {
         const Eigen::Vector3d axis = ahead - behind;
         const double          span = axis.squaredNorm();
         const double          reach =
-          bounding_radius[k] + std::abs(offset[k]) + cells * largest_edge;
+          bounding_radius[k] + std::abs(offset[k]) + cells * largest_edge_at_level(level);
         dealii::Point<dim> low, high;
         for (unsigned int d = 0; d < dim; ++d)
           {
@@ -368,30 +423,40 @@ namespace riprap {
                                    quadrature,
                                    dealii::update_quadrature_points |
                                      dealii::update_JxW_values);
-    Eigen::Vector3d               normal;
     std::vector<double>           total(quadrature.size());
+    const unsigned int            n_q = quadrature.size();
     for (unsigned int slot = 0; slot < near_cells.size(); ++slot)
       {
         const auto &cell = near_cells[slot];
         geometry.reinit(cell);
-        const double eps = cell_epsilon(cell);
+        slot_first_point[slot] = geometry.quadrature_point(0);
+        const double eps       = cell_epsilon(cell);
         std::fill(total.begin(), total.end(), 0.0);
-        const dealii::BoundingBox<dim> box = cell->bounding_box();
-        for (const unsigned int k : clumps_of_near_cell[slot])
-          if (nearest_to_box(k, box) < eps) // else H and its gradient vanish in the cell
-            for (unsigned int q = 0; q < quadrature.size(); ++q)
+        const auto                    &clumps = clumps_of_near_cell[slot];
+        const dealii::BoundingBox<dim> box    = cell->bounding_box();
+        for (unsigned int j = 0; j < clumps.size(); ++j)
+          {
+            const unsigned int k    = clumps[j];
+            const unsigned int pair = first_pair_of_slot[slot] + j;
+            if (pair_box_distance(pair, k, box) >= eps) // H and its gradient vanish
+              continue;
+            const double *distances =
+              quadrature_distances(pair, k, geometry.get_quadrature_points());
+            for (unsigned int q = 0; q < n_q; ++q)
               {
-                const double s =
-                  -distance(k, to_eigen(geometry.quadrature_point(q)), normal);
+                const double s = offset[k] - distances[q];
+                if (s <= -eps) // H and its gradient vanish
+                  continue;
                 const double fraction = smoothed_heaviside(s, eps);
                 volumes[k] += fraction * geometry.JxW(q);
                 areas[k] += smoothed_delta(s, eps) * geometry.JxW(q);
                 total[q] += fraction;
               }
+          }
         double solid = 0;
-        for (unsigned int q = 0; q < quadrature.size(); ++q)
+        for (unsigned int q = 0; q < n_q; ++q)
           solid += std::min(total[q], 1.0) * geometry.JxW(q);
-        near_cell_average[slot] = solid / cell->measure();
+        near_cell_average[slot] = solid / owned_cell_measure[cell->active_cell_index()];
       }
     const MPI_Comm communicator = triangulation.get_communicator();
     dealii::Utilities::MPI::sum(volumes, communicator, volumes);
@@ -423,20 +488,94 @@ namespace riprap {
       list.clear();
     if (!near_clump(cell))
       return;
-    const double    eps            = cell_epsilon(cell);
-    const double    traction_shift = traction ? traction_offset * eps : 0.0;
-    Eigen::Vector3d normal;
+    const unsigned int slot = slot_of_cell[cell->active_cell_index()];
+    if (traction || points.size() != quadrature.size() ||
+        points[0] != slot_first_point[slot])
+      {
+        compute_shares(cell, points, shares, traction);
+        return;
+      }
+    long &start = share_cache_start[slot];
+    if (start < 0)
+      {
+        compute_shares(cell, points, shares, false);
+        start = share_range_end.size();
+        for (const auto &list : shares)
+          {
+            cached_shares.insert(cached_shares.end(), list.begin(), list.end());
+            share_range_end.push_back(cached_shares.size());
+          }
+        return;
+      }
+    unsigned int begin = start == 0 ? 0 : share_range_end[start - 1];
+    for (unsigned int q = 0; q < points.size(); ++q)
+      {
+        const unsigned int end = share_range_end[start + q];
+        shares[q].assign(cached_shares.begin() + begin, cached_shares.begin() + end);
+        begin = end;
+      }
+  }
+
+  template <int dim>
+  double SolidFraction<dim>::pair_box_distance(const unsigned int              pair,
+                                               const unsigned int              clump,
+                                               const dealii::BoundingBox<dim> &box) const
+  {
+    double &to_spheres = box_distance_of_pair[pair];
+    if (std::isnan(to_spheres))
+      to_spheres = box_distance_to_spheres(clump, box);
+    return to_spheres - offset[clump];
+  }
+
+  template <int dim>
+  const double *SolidFraction<dim>::quadrature_distances(
+    const unsigned int                     pair,
+    const unsigned int                     clump,
+    const std::vector<dealii::Point<dim>> &points) const
+  {
+    long &start = pair_distance_start[pair];
+    if (start < 0)
+      {
+        start = sphere_distances.size();
+        Eigen::Vector3d normal;
+        for (const auto &point : points)
+          {
+            sphere_distances.push_back(
+              distance_to_spheres(clump, to_eigen(point), normal));
+            sphere_normals.push_back(normal);
+          }
+      }
+    return &sphere_distances[start];
+  }
+
+  template <int dim>
+  void SolidFraction<dim>::compute_shares(const CellIterator                    &cell,
+                                          const std::vector<dealii::Point<dim>> &points,
+                                          std::vector<std::vector<Share>>       &shares,
+                                          const bool traction) const
+  {
+    const double       eps            = cell_epsilon(cell);
+    const double       traction_shift = traction ? traction_offset * eps : 0.0;
+    Eigen::Vector3d    normal;
+    const unsigned int slot = slot_of_cell[cell->active_cell_index()];
+    const bool         at_quadrature =
+      points.size() == quadrature.size() && points[0] == slot_first_point[slot];
     // The points lie in the cell: a clump farther than the layers reach from its box
     // gives none of them a share.
-    const dealii::BoundingBox<dim> box = cell->bounding_box();
-    for (const unsigned int k :
-         clumps_of_near_cell[slot_of_cell[cell->active_cell_index()]])
-      if (nearest_to_box(k, box) < eps + traction_shift)
+    const dealii::BoundingBox<dim> box    = cell->bounding_box();
+    const auto                    &clumps = clumps_of_near_cell[slot];
+    for (unsigned int j = 0; j < clumps.size(); ++j)
+      if (const unsigned int k = clumps[j], pair = first_pair_of_slot[slot] + j;
+          pair_box_distance(pair, k, box) < eps + traction_shift)
         for (unsigned int q = 0; q < points.size(); ++q)
           {
-            const double s = -distance(k, to_eigen(points[q]), normal);
+            const double s = at_quadrature
+                               ? offset[k] - quadrature_distances(pair, k, points)[q]
+                               : -distance(k, to_eigen(points[q]), normal);
             if (s + traction_shift <= -eps)
               continue;
+            if (at_quadrature)
+              normal = sphere_normals[pair_distance_start[pair] + q];
             const dealii::Tensor<1, dim> n = to_tensor<dim>(normal);
             shares[q].push_back({k,
                                  smoothed_heaviside(s, eps),
@@ -495,12 +634,17 @@ namespace riprap {
       for (const auto &[box, cell] : cells_around(
              k, bounding_radius[k] + std::abs(offset[k]) + cells * largest_edge))
         {
-          const dealii::Point<dim> centre = cell->center();
-          Eigen::Vector3d          x      = Eigen::Vector3d::Zero(), normal;
+          const dealii::Point<dim> &centre = owned_cell_centre[cell->active_cell_index()];
+          Eigen::Vector3d           x      = Eigen::Vector3d::Zero(), normal;
           for (unsigned int d = 0; d < dim; ++d)
             x[d] = centre[d];
           const double edge = cell_edge(cell);
-          const double d    = distance(k, x, normal);
+          // Every sub-sphere lies in the circumscribed sphere: a centre farther from it
+          // than the band is farther from the clump.
+          if ((x - clump_position[k]).norm() - bounding_radius[k] - offset[k] >
+              cells * edge)
+            continue;
+          const double d = distance(k, x, normal);
           if (d <= cells * edge)
             visit(cell, k, d, edge);
         }

@@ -1410,8 +1410,9 @@ namespace riprap {
     typename FluidCoefficients<dim>::Values values;
 
     double energy = 0, divergence_squared = 0, total_divergence = 0, cfl_rate = 0,
-           largest_speed = 0;
-    Tensor<1, dim>               velocity_integral;
+           dense_cfl_rate = 0, largest_speed = 0;
+    const double   light_bound = chi + 0.1 * coefficients->density_contrast();
+    Tensor<1, dim> velocity_integral;
     VectorLayout::RelevantVector divergence_sum, rotational_sum;
     pressure_layout.make_relevant(divergence_sum);
     pressure_layout.make_relevant(rotational_sum);
@@ -1444,10 +1445,11 @@ namespace riprap {
         local_divergence = 0;
         local_rotational = 0;
         local_laplace    = 0;
-        double max_speed = 0;
+        double max_speed = 0, max_density = 0;
         for (unsigned int q = 0; q < n_q; ++q)
           {
             const double JxW = base_values.JxW(q);
+            max_density      = std::max(max_density, values.density[q]);
             if (density_laplacian)
               for (unsigned int i = 0; i < n_dofs; ++i)
                 for (unsigned int j = 0; j < n_dofs; ++j)
@@ -1468,8 +1470,11 @@ namespace riprap {
               }
           }
         // Nodes of Q_k are about h/k apart: that spacing is what the flow crosses.
-        cfl_rate = std::max(
-          cfl_rate, max_speed * velocity_fe.degree / cell->minimum_vertex_distance());
+        const double rate =
+          max_speed * velocity_fe.degree / cell->minimum_vertex_distance();
+        cfl_rate = std::max(cfl_rate, rate);
+        if (max_density >= light_bound)
+          dense_cfl_rate = std::max(dense_cfl_rate, rate);
         largest_speed = std::max(largest_speed, max_speed);
 
         pressure_cell->get_dof_indices(dof_indices);
@@ -1491,7 +1496,9 @@ namespace riprap {
       Utilities::MPI::sum(velocity_integral, communicator) / domain_volume;
     current_diagnostics.divergence_l2 =
       std::sqrt(Utilities::MPI::sum(divergence_squared, communicator));
-    current_diagnostics.cfl_rate  = Utilities::MPI::max(cfl_rate, communicator);
+    current_diagnostics.cfl_rate = Utilities::MPI::max(cfl_rate, communicator);
+    current_diagnostics.dense_cfl_rate =
+      Utilities::MPI::max(dense_cfl_rate, communicator);
     current_diagnostics.max_speed = Utilities::MPI::max(largest_speed, communicator);
 
     // Without a pressure Dirichlet boundary the Poisson problem is solvable only for a

@@ -588,6 +588,7 @@ namespace riprap {
   template <int dim>
   void Scene<dim>::give_clumps_local_phase()
   {
+    TimerOutput::Scope scope(*timer, "coupling: cells around the clumps");
     // The shell of 3 cells that the phase field fits its plane in, and the cells inside.
     std::vector<typename PhaseField<dim>::SolidCell> cells;
     coupling->visit_cells_around(
@@ -794,7 +795,8 @@ namespace riprap {
         const double dt = time_control.next_step(
           flow->diagnostics().cfl_rate,
           std::min(phase ? phase->max_step() : std::numeric_limits<double>::max(),
-                   coupling ? coupling->max_step() : std::numeric_limits<double>::max()));
+                   coupling ? coupling->max_step() : std::numeric_limits<double>::max()),
+          flow->diagnostics().dense_cfl_rate);
         if (coupling)
           {
             coupling->move_particles(dt);

@@ -75,5 +75,32 @@ int main()
   out << "largest step " << largest << '\n';
   out << "finished at t = " << time.current_time() << " after " << time.step_number()
       << " steps, last two steps " << before_last << ' ' << time.previous_step() << '\n';
+
+  // The light fluid's own target: 'max cfl' binds where the fluid is dense, the looser
+  // target over the whole mesh; below 'max cfl' it is refused.
+  const auto two_targets = [&](const std::string &light) {
+    return riprap::ParameterFile("light.prm",
+                                 "subsection simulation\n"
+                                 "  set max cfl = 0.5\n"
+                                 "  set max cfl in the light fluid = " +
+                                   light + "\nend\n",
+                                 declare);
+  };
+  riprap::TimeControl light_time;
+  light_time.parse_parameters(two_targets("2"));
+  light_time.advance(light_time.next_step(1));
+  out << "air fastest: " << light_time.next_step(10000, 1, 500) << '\n';   // 2 / 10000
+  out << "water fastest: " << light_time.next_step(1000, 1, 1000) << '\n'; // 0.5 / 1000
+  out << "no water: " << light_time.next_step(4000, 1, 0) << '\n';         // 2 / 4000
+  try
+    {
+      riprap::TimeControl refused;
+      refused.parse_parameters(two_targets("0.3"));
+      out << "0.3 accepted\n";
+    }
+  catch (const riprap::InputError &error)
+    {
+      out << "message: " << error.what() << '\n';
+    }
   return 0;
 }

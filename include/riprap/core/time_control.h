@@ -18,14 +18,17 @@ namespace riprap {
     void        parse_parameters(const ParameterFile &file);
 
     /**
-     * The next step given the largest ratio |u| / h over the mesh (so that
+     * The next step given the largest ratio |u| k / h over the mesh (so that
      * CFL = dt * cfl_rate) and the largest step other parts of the model allow
-     * (@p other_limit, e.g. the phase transport's). For a fixed step, the rate is
-     * only used for reporting. Throws when a limit asks for less than `min time
-     * step`: the run has diverged, and would otherwise creep on forever.
+     * (@p other_limit, e.g. the phase transport's). @p dense_cfl_rate is the largest
+     * ratio outside the light fluid (a negative value: nowhere light, the whole mesh):
+     * `max cfl` holds there, `max cfl in the light fluid` everywhere. For a fixed step,
+     * the rates are only used for reporting. Throws when a limit asks for less than
+     * `min time step`: the run has diverged, and would otherwise creep on forever.
      */
     double next_step(double cfl_rate,
-                     double other_limit = std::numeric_limits<double>::max()) const;
+                     double other_limit    = std::numeric_limits<double>::max(),
+                     double dense_cfl_rate = -1) const;
 
     /// Record a completed step of length @p dt.
     void advance(double dt);
@@ -47,6 +50,7 @@ namespace riprap {
     double       min_step     = 1e-10;
     double       max_step     = 1;
     double       target_cfl   = 0.5;
+    double       light_cfl    = 0.5;
     double       max_growth   = 1.2;
     double       time         = 0;
     double       last_step    = 0;

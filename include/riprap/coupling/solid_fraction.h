@@ -147,14 +147,34 @@ namespace riprap {
   private:
     /// A lower bound of the signed distance to @p clump's surface over @p box: its
     /// sub-spheres' nearest approach to the box, less their radii and the offset.
-    double nearest_to_box(unsigned int clump, const dealii::BoundingBox<dim> &box) const;
+    double box_distance_to_spheres(unsigned int                    clump,
+                                   const dealii::BoundingBox<dim> &box) const;
     /// The signed distance to @p clump's surface and its gradient at @p x.
     double distance(unsigned int           clump,
                     const Eigen::Vector3d &x,
                     Eigen::Vector3d       &normal) const;
+    /// distance() less the clump's offset: what the Newton steps of one update() share.
+    double distance_to_spheres(unsigned int           clump,
+                               const Eigen::Vector3d &x,
+                               Eigen::Vector3d       &normal) const;
+    /// The distance from a pair's cell box to its clump, less the clump's offset:
+    /// box_distance_to_spheres() once per update().
+    double        pair_box_distance(unsigned int                    pair,
+                                    unsigned int                    clump,
+                                    const dealii::BoundingBox<dim> &box) const;
+    const double *quadrature_distances(
+      unsigned int                           pair,
+      unsigned int                           clump,
+      const std::vector<dealii::Point<dim>> &points) const;
+    void   compute_shares(const CellIterator                    &cell,
+                          const std::vector<dealii::Point<dim>> &points,
+                          std::vector<std::vector<Share>>       &shares,
+                          bool                                   traction) const;
     double cell_epsilon(const CellIterator &cell) const;
     /// The shortest edge of @p cell's descendants at @p level (its own if coarser).
     double edge_at_level(const CellIterator &cell, unsigned int level) const;
+    /// The largest edge_at_level() any cell of the mesh can have.
+    double largest_edge_at_level(unsigned int level) const;
     /// The cells of this rank whose boxes meet a box of half-width @p margin about the
     /// centroid of @p clump.
     std::vector<std::pair<dealii::BoundingBox<dim>, CellIterator>> cells_around(
@@ -179,6 +199,8 @@ namespace riprap {
     boost::signals2::scoped_connection mesh_connection;
     bool                               mesh_changed = true;
     double                             largest_edge = 0;
+    /// The largest shortest edge over the cells, at the coarse mesh's level.
+    double largest_coarse_edge = 0;
 
     // The clumps as the last update saw them.
     std::vector<Eigen::Vector3d> clump_position, clump_velocity, clump_omega;
@@ -194,5 +216,31 @@ namespace riprap {
     std::vector<int>                       slot_of_cell; // by active cell index, -1: none
     /// By slot: the cell's average solid fraction, from the last integrate().
     std::vector<double> near_cell_average;
+
+    // The geometry of this rank's cells, by active cell index, from the last mesh
+    // change: the assemblies ask for it at every quadrature point's cell, every step.
+    std::vector<double> owned_cell_measure, owned_cell_edge, owned_cell_shortest_edge;
+    std::vector<dealii::Point<dim>> owned_cell_centre;
+
+    // The sub-sphere distances and their normals at the points of `quadrature` for each
+    // pair of a near cell and one of its clumps, from one update() to the next: its
+    // Newton steps, the penalisation's and the loads' shares use them. The pairs of
+    // slot i are [first_pair_of_slot[i], first_pair_of_slot[i + 1]); by pair, where
+    // its distances begin (-1: not yet computed). slot_first_point tells the
+    // quadrature's points from others.
+    std::vector<unsigned int>            first_pair_of_slot;
+    mutable std::vector<long>            pair_distance_start;
+    mutable std::vector<double>          box_distance_of_pair; // NaN: not yet computed
+    mutable std::vector<double>          sphere_distances;
+    mutable std::vector<Eigen::Vector3d> sphere_normals;
+    std::vector<dealii::Point<dim>>      slot_first_point;
+
+    // The penalisation's shares (without traction) of each near cell at the points of
+    // `quadrature`, until the next update(): the momentum step and the projection ask
+    // for them several times a step. By slot, where its points' share ranges begin in
+    // share_range_end (-1: not yet asked).
+    mutable std::vector<long>         share_cache_start;
+    mutable std::vector<unsigned int> share_range_end;
+    mutable std::vector<Share>        cached_shares;
   };
 } // namespace riprap
