@@ -113,6 +113,14 @@ add_test(NAME dem/rock_pile_formation_long
 set_tests_properties(dem/rock_pile_formation_long PROPERTIES LABELS long
   ENVIRONMENT "${RIPRAP_TEST_ENV}" TIMEOUT ${TEST_TIME_LIMIT})
 
+# The paper's dam-break wave on the rock pile over its first second (label long: about
+# three hours on 2 cores).
+add_test(NAME coupling/rock_pile_wave_long
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/coupling/check_rock_pile_wave.sh $<TARGET_FILE:riprap>
+          ${CMAKE_SOURCE_DIR}/parameter_files/rock_pile_dam_break.prm)
+set_tests_properties(coupling/rock_pile_wave_long PROPERTIES LABELS long
+  ENVIRONMENT "${RIPRAP_TEST_ENV}" TIMEOUT 14400)
+
 # The paper's settling cases (Table 1, its clumps and disks), the two spheres' drafting,
 # kissing and tumbling, and spheres at the extremes of the Reynolds number: ready scenes
 # with their own checks, on 2 ranks (label long).

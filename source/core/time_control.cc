@@ -38,10 +38,11 @@ namespace riprap {
       "max cfl in the light fluid",
       "0",
       Double(0),
-      "Target CFL number in cells where a two-phase flow's density stays below a tenth "
-      "of the way from the light fluid's to the heavy one's (the air); 0: 'max cfl'. The "
-      "convection is implicit, so this bounds the air's time error, not stability; the "
-      "phase transport substeps on its own. At least 'max cfl'.");
+      "Target CFL number at the points where a two-phase flow's density is below a "
+      "tenth of the way from the light fluid's to the heavy one's (the air); 'max cfl' "
+      "holds at the others; 0: 'max cfl'. The convection is implicit, so this bounds "
+      "the air's time error, not stability; 'phases/max substeps' lets the phase "
+      "transport follow. At least 'max cfl'.");
     prm.declare_entry(
       "max step growth",
       "1.2",

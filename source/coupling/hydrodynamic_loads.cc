@@ -49,7 +49,7 @@ namespace riprap {
     typename FluidCoefficients<dim>::Values                      values;
     std::vector<std::vector<typename SolidFraction<dim>::Share>> shares;
     flow.visit_fields(
-      solids.cells(),
+      solids.cells_with_shares(true),
       quadrature,
       [&](const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
           const dealii::FEValues<dim>                                     &fe_values,

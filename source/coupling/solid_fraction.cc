@@ -471,6 +471,28 @@ namespace riprap {
   }
 
   template <int dim>
+  std::vector<typename SolidFraction<dim>::CellIterator>
+  SolidFraction<dim>::cells_with_shares(const bool traction) const
+  {
+    std::vector<CellIterator> reached;
+    for (unsigned int slot = 0; slot < near_cells.size(); ++slot)
+      {
+        const auto  &cell  = near_cells[slot];
+        const double eps   = cell_epsilon(cell);
+        const double reach = eps + (traction ? traction_offset * eps : 0.0);
+        const dealii::BoundingBox<dim> box    = cell->bounding_box();
+        const auto                    &clumps = clumps_of_near_cell[slot];
+        for (unsigned int j = 0; j < clumps.size(); ++j)
+          if (pair_box_distance(first_pair_of_slot[slot] + j, clumps[j], box) < reach)
+            {
+              reached.push_back(cell);
+              break;
+            }
+      }
+    return reached;
+  }
+
+  template <int dim>
   bool SolidFraction<dim>::near_clump(const CellIterator &cell) const
   {
     const unsigned int index = cell->active_cell_index();

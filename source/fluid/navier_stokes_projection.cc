@@ -1445,11 +1445,12 @@ namespace riprap {
         local_divergence = 0;
         local_rotational = 0;
         local_laplace    = 0;
-        double max_speed = 0, max_density = 0;
+        double max_speed = 0, dense_speed = 0;
         for (unsigned int q = 0; q < n_q; ++q)
           {
             const double JxW = base_values.JxW(q);
-            max_density      = std::max(max_density, values.density[q]);
+            if (values.density[q] >= light_bound)
+              dense_speed = std::max(dense_speed, u[q].norm());
             if (density_laplacian)
               for (unsigned int i = 0; i < n_dofs; ++i)
                 for (unsigned int j = 0; j < n_dofs; ++j)
@@ -1470,11 +1471,10 @@ namespace riprap {
               }
           }
         // Nodes of Q_k are about h/k apart: that spacing is what the flow crosses.
-        const double rate =
-          max_speed * velocity_fe.degree / cell->minimum_vertex_distance();
-        cfl_rate = std::max(cfl_rate, rate);
-        if (max_density >= light_bound)
-          dense_cfl_rate = std::max(dense_cfl_rate, rate);
+        const double edge = cell->minimum_vertex_distance();
+        cfl_rate          = std::max(cfl_rate, max_speed * velocity_fe.degree / edge);
+        dense_cfl_rate =
+          std::max(dense_cfl_rate, dense_speed * velocity_fe.degree / edge);
         largest_speed = std::max(largest_speed, max_speed);
 
         pressure_cell->get_dof_indices(dof_indices);

@@ -18,6 +18,41 @@
 namespace riprap {
   using namespace dealii;
 
+  namespace {
+    /// By elimination with partial pivoting, 0 for a singular matrix: deal.II's
+    /// FullMatrix::determinant() takes LAPACK's LU for more than 3 rows and throws
+    /// there (the wave on the rock pile stopped at 0.3 s on a plane fit's coplanar
+    /// cells).
+    double determinant(FullMatrix<double> m)
+    {
+      const unsigned int n   = m.m();
+      double             det = 1;
+      for (unsigned int c = 0; c < n; ++c)
+        {
+          unsigned int pivot = c;
+          for (unsigned int r = c + 1; r < n; ++r)
+            if (std::abs(m(r, c)) > std::abs(m(pivot, c)))
+              pivot = r;
+          if (m(pivot, c) == 0)
+            return 0;
+          if (pivot != c)
+            {
+              for (unsigned int j = 0; j < n; ++j)
+                std::swap(m(c, j), m(pivot, j));
+              det = -det;
+            }
+          det *= m(c, c);
+          for (unsigned int r = c + 1; r < n; ++r)
+            {
+              const double factor = m(r, c) / m(c, c);
+              for (unsigned int j = c; j < n; ++j)
+                m(r, j) -= factor * m(c, j);
+            }
+        }
+      return det;
+    }
+  } // namespace
+
   template <int dim>
   PhaseField<dim>::PhaseField(
     const parallel::distributed::Triangulation<dim> &triangulation,
@@ -435,7 +470,7 @@ namespace riprap {
           }
         // Scaled by its diagonal, the normal matrix of points spread about the body
         // has a determinant of order 1; a flat or one-sided set has almost none.
-        if (scaled.determinant() < 1e-6)
+        if (!(determinant(scaled) >= 1e-6)) // also a NaN of a zero diagonal
           continue;
         normal.gauss_jordan();
         normal.vmult(solution, rhs);

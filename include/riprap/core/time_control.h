@@ -21,7 +21,7 @@ namespace riprap {
      * The next step given the largest ratio |u| k / h over the mesh (so that
      * CFL = dt * cfl_rate) and the largest step other parts of the model allow
      * (@p other_limit, e.g. the phase transport's). @p dense_cfl_rate is the largest
-     * ratio outside the light fluid (a negative value: nowhere light, the whole mesh):
+     * ratio at the points outside the light fluid (negative: nowhere light):
      * `max cfl` holds there, `max cfl in the light fluid` everywhere. For a fixed step,
      * the rates are only used for reporting. Throws when a limit asks for less than
      * `min time step`: the run has diverged, and would otherwise creep on forever.

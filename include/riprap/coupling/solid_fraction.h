@@ -80,7 +80,10 @@ namespace riprap {
 
     /// The cells of this rank near a clump, as found by the last update().
     const std::vector<CellIterator> &cells() const;
-    bool                             near_clump(const CellIterator &cell) const;
+    /// Of those, the cells in which evaluate() gives some point a share: where a
+    /// clump's smoothing layer (and, with @p traction, the traction's) reaches.
+    std::vector<CellIterator> cells_with_shares(bool traction) const;
+    bool                      near_clump(const CellIterator &cell) const;
 
     /// The parts of the clumps near @p cell at @p points, one list per point holding
     /// the clumps whose fraction is positive there. With @p traction also those whose

@@ -73,8 +73,8 @@ namespace riprap {
       double kinetic_energy = 0; ///< 1/2 int rho |u|^2
       double divergence_l2  = 0; ///< || div u ||_L2
       double cfl_rate       = 0; ///< max over cells of |u| k / h; CFL = dt * cfl_rate
-      /// cfl_rate over the cells whose density rises above a tenth of the way from the
-      /// lightest to the heaviest fluid somewhere (every cell of a uniform density)
+      /// cfl_rate of the speeds at the points whose density is at least a tenth of the
+      /// way from the lightest to the heaviest fluid (every point of a uniform density)
       double dense_cfl_rate = 0;
       double max_speed      = 0; ///< max |u| at the quadrature points
       double change_rate    = 0; ///< |u^(n+1) - u^n| / (dt |u^(n+1)|), DoF vectors
