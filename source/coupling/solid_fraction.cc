@@ -587,13 +587,16 @@ namespace riprap {
     const dealii::BoundingBox<dim> box    = cell->bounding_box();
     const auto                    &clumps = clumps_of_near_cell[slot];
     for (unsigned int j = 0; j < clumps.size(); ++j)
-      if (const unsigned int k = clumps[j], pair = first_pair_of_slot[slot] + j;
-          pair_box_distance(pair, k, box) < eps + traction_shift)
+      {
+        const unsigned int k = clumps[j], pair = first_pair_of_slot[slot] + j;
+        if (pair_box_distance(pair, k, box) >= eps + traction_shift)
+          continue;
+        const double *distances =
+          at_quadrature ? quadrature_distances(pair, k, points) : nullptr;
         for (unsigned int q = 0; q < points.size(); ++q)
           {
-            const double s = at_quadrature
-                               ? offset[k] - quadrature_distances(pair, k, points)[q]
-                               : -distance(k, to_eigen(points[q]), normal);
+            const double s = at_quadrature ? offset[k] - distances[q]
+                                           : -distance(k, to_eigen(points[q]), normal);
             if (s + traction_shift <= -eps)
               continue;
             if (at_quadrature)
@@ -606,6 +609,7 @@ namespace riprap {
                                  traction ? -smoothed_delta(s + traction_shift, eps) * n
                                           : dealii::Tensor<1, dim>()});
           }
+      }
   }
 
   template <int dim>

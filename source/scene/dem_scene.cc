@@ -251,9 +251,9 @@ namespace riprap {
         "the range it rises towards). Two-phase scenes with particles: the heap's "
         "initial envelope, below its surface profile in these columns at the start, "
         "and the water and air in its pores (CSV pore_water, pore_air [m^3]: sums of "
-        "alpha "
-        "(1 - s) and (1 - alpha) (1 - s) times the volume over the cells whose centre "
-        "lies in it, alpha the cell's water fraction, s its solid fraction). 0: off.");
+        "alpha (1 - s) and (1 - alpha) (1 - s) times the volume over the cells whose "
+        "centre lies in it, alpha the cell's water fraction, s its solid fraction). 0: "
+        "off.");
     }
   }
 

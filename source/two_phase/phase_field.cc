@@ -9,6 +9,8 @@
 #include <deal.II/lac/trilinos_sparsity_pattern.h>
 #include <deal.II/numerics/data_out.h>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -17,41 +19,6 @@
 
 namespace riprap {
   using namespace dealii;
-
-  namespace {
-    /// By elimination with partial pivoting, 0 for a singular matrix: deal.II's
-    /// FullMatrix::determinant() takes LAPACK's LU for more than 3 rows and throws
-    /// there (the wave on the rock pile stopped at 0.3 s on a plane fit's coplanar
-    /// cells).
-    double determinant(FullMatrix<double> m)
-    {
-      const unsigned int n   = m.m();
-      double             det = 1;
-      for (unsigned int c = 0; c < n; ++c)
-        {
-          unsigned int pivot = c;
-          for (unsigned int r = c + 1; r < n; ++r)
-            if (std::abs(m(r, c)) > std::abs(m(pivot, c)))
-              pivot = r;
-          if (m(pivot, c) == 0)
-            return 0;
-          if (pivot != c)
-            {
-              for (unsigned int j = 0; j < n; ++j)
-                std::swap(m(c, j), m(pivot, j));
-              det = -det;
-            }
-          det *= m(c, c);
-          for (unsigned int r = c + 1; r < n; ++r)
-            {
-              const double factor = m(r, c) / m(c, c);
-              for (unsigned int j = c; j < n; ++j)
-                m(r, j) -= factor * m(c, j);
-            }
-        }
-      return det;
-    }
-  } // namespace
 
   template <int dim>
   PhaseField<dim>::PhaseField(
@@ -456,25 +423,27 @@ namespace riprap {
         shell_alpha[k] = body[alpha_at] / body[shell_at];
         if (body[near_at] == 0)
           continue;
-        FullMatrix<double>     normal(n, n), scaled(n, n);
-        dealii::Vector<double> rhs(n), solution(n);
+        Eigen::Matrix<double, n, n> normal;
+        Eigen::Matrix<double, n, 1> rhs;
         for (unsigned int i = 0; i < n; ++i)
           {
             for (unsigned int j = 0; j < n; ++j)
-              {
-                normal(i, j) = body[i * n + j];
-                scaled(i, j) =
-                  body[i * n + j] / std::sqrt(body[i * n + i] * body[j * n + j]);
-              }
+              normal(i, j) = body[i * n + j];
             rhs(i) = body[rhs_at + i];
           }
         // Scaled by its diagonal, the normal matrix of points spread about the body
-        // has a determinant of order 1; a flat or one-sided set has almost none.
-        if (!(determinant(scaled) >= 1e-6)) // also a NaN of a zero diagonal
+        // has a determinant of order 1; a flat or one-sided set has almost none (and
+        // a zero diagonal makes it NaN). Eigen's determinant of a singular matrix is 0
+        // where deal.II's LAPACK path throws (the wave on the rock pile stopped there at
+        // 0.3 s).
+        const Eigen::Matrix<double, n, 1> scale =
+          normal.diagonal().cwiseSqrt().cwiseInverse();
+        const Eigen::Matrix<double, n, n> scaled =
+          scale.asDiagonal() * normal * scale.asDiagonal();
+        if (!(scaled.determinant() >= 1e-6))
           continue;
-        normal.gauss_jordan();
-        normal.vmult(solution, rhs);
-        Tensor<1, dim> slope;
+        const Eigen::Matrix<double, n, 1> solution = normal.ldlt().solve(rhs);
+        Tensor<1, dim>                    slope;
         for (unsigned int d = 0; d < dim; ++d)
           slope[d] = solution(d + 1);
         // phi is a distance: a slope far from 1 is no plane of the surface.

@@ -148,15 +148,16 @@ namespace riprap {
     void visit_cells_around(double cells, const CellVisitor &visit) const;
 
   private:
-    /// A lower bound of the signed distance to @p clump's surface over @p box: its
-    /// sub-spheres' nearest approach to the box, less their radii and the offset.
+    /// A lower bound of the distance to @p clump's sub-spheres over @p box (without the
+    /// clump's offset): their nearest approach to the box, less their radii.
     double box_distance_to_spheres(unsigned int                    clump,
                                    const dealii::BoundingBox<dim> &box) const;
     /// The signed distance to @p clump's surface and its gradient at @p x.
     double distance(unsigned int           clump,
                     const Eigen::Vector3d &x,
                     Eigen::Vector3d       &normal) const;
-    /// distance() less the clump's offset: what the Newton steps of one update() share.
+    /// distance() without the clump's offset: what the Newton steps of one update()
+    /// share.
     double distance_to_spheres(unsigned int           clump,
                                const Eigen::Vector3d &x,
                                Eigen::Vector3d       &normal) const;
