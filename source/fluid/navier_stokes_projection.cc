@@ -1448,9 +1448,11 @@ namespace riprap {
         double max_speed = 0, dense_speed = 0;
         for (unsigned int q = 0; q < n_q; ++q)
           {
-            const double JxW = base_values.JxW(q);
+            const double JxW   = base_values.JxW(q);
+            const double speed = u[q].norm();
+            max_speed          = std::max(max_speed, speed);
             if (values.density[q] >= light_bound)
-              dense_speed = std::max(dense_speed, u[q].norm());
+              dense_speed = std::max(dense_speed, speed);
             if (density_laplacian)
               for (unsigned int i = 0; i < n_dofs; ++i)
                 for (unsigned int j = 0; j < n_dofs; ++j)
@@ -1462,7 +1464,6 @@ namespace riprap {
             velocity_integral += u[q] * JxW;
             divergence_squared += divergence[q] * divergence[q] * JxW;
             total_divergence += divergence[q] * JxW;
-            max_speed = std::max(max_speed, u[q].norm());
             for (unsigned int i = 0; i < n_dofs; ++i)
               {
                 const double q_i = pressure_values.shape_value(i, q) * JxW;
